@@ -1,0 +1,15 @@
+# The examples: small programs that run with no arguments on a bundled image,
+# and the command-line tool.
+find_package(CLI11 2.1 REQUIRED)
+
+add_executable(phasemesh_tool phasemesh/main.cpp)
+set_target_properties(phasemesh_tool PROPERTIES OUTPUT_NAME phasemesh)
+target_link_libraries(phasemesh_tool PRIVATE phasemesh::io CLI11::CLI11)
+
+add_executable(grid_skeleton_example grid_skeleton_example.cpp)
+target_link_libraries(grid_skeleton_example PRIVATE phasemesh::io)
+target_compile_definitions(grid_skeleton_example PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+
+if(BUILD_TESTING)
+  add_test(NAME example_grid_skeleton COMMAND grid_skeleton_example)
+endif()

@@ -1,0 +1,156 @@
+// examples/phasemesh/tool.h -- what every subcommand of the phasemesh tool
+// shares: image options, the output transaction (-o may repeat, the
+// extension picks the format, nothing is left behind on failure), and the
+// one-line JSON summary.
+#ifndef PHASEMESH_EXAMPLES_TOOL_H
+#define PHASEMESH_EXAMPLES_TOOL_H
+
+#include <phasemesh/domain.h>
+#include <phasemesh/exceptions.h>
+#include <phasemesh/internal/io/write_file.h>
+#include <phasemesh/io/read_image.h>
+#include <phasemesh/io/skeleton_json.h>
+#include <phasemesh/io/svg.h>
+#include <phasemesh/io/vtu.h>
+#include <phasemesh/label_image.h>
+#include <phasemesh/legality.h>
+#include <phasemesh/skeleton.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace phasemesh_tool {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = phasemesh::Skeleton<Kernel>;
+
+/// The image options every subcommand that reads an image takes.
+struct Image_options {
+  std::string path;
+  bool labels = false;
+  std::optional<double> threshold_grey;
+  std::vector<double> size; // W H, or empty
+
+  void add_to(CLI::App& app, bool positional) {
+    if (positional)
+      app.add_option("IMAGE", path, "label image (PNG, PGM/PPM/PBM or TIFF)")->required();
+    else
+      app.add_option("--image", path, "label image (PNG, PGM/PPM/PBM or TIFF)")->required();
+    app.add_flag("--labels", labels,
+                 "the grey value of each pixel is its category (a label image 0..k-1)");
+    app.add_option("--threshold-grey", threshold_grey,
+                   "two phases: grey values >= G are category 1, the others 0");
+    app.add_option("--size", size, "physical size W H of the image (default: 1 unit per pixel)")
+        ->expected(2);
+  }
+
+  phasemesh::Label_image read() const {
+    phasemesh::Image_read_options options;
+    options.labels = labels;
+    options.threshold_grey = threshold_grey;
+    phasemesh::Label_image image = phasemesh::read_label_image(path, options);
+    if (!size.empty()) image.set_physical_size(size[0], size[1]);
+    return image;
+  }
+};
+
+/// The -o outputs of a subcommand: checked before any work, written to
+/// temporary files, and renamed into place only when all are complete.
+class Outputs {
+public:
+  explicit Outputs(std::vector<std::string> allowed) : allowed_(std::move(allowed)) {}
+
+  void add_to(CLI::App& app) {
+    app.add_option("-o,--output", paths_,
+                   "output file; may repeat; the extension picks the format (" + allowed_list() +
+                       ")")
+        ->required();
+  }
+
+  /// Throws Invalid_parameter for an unknown extension, a repeated path or a
+  /// missing folder.
+  void check() const {
+    std::set<std::string> seen;
+    for (const auto& p : paths_) {
+      if (std::find(allowed_.begin(), allowed_.end(), extension(p)) == allowed_.end())
+        throw phasemesh::Invalid_parameter("output " + p + ": unknown extension; use one of " +
+                                           allowed_list());
+      if (!seen.insert(std::filesystem::absolute(p).lexically_normal().string()).second)
+        throw phasemesh::Invalid_parameter("output " + p + " is given twice");
+      const auto parent = std::filesystem::absolute(p).parent_path();
+      if (!std::filesystem::is_directory(parent))
+        throw phasemesh::Invalid_parameter("output " + p + ": folder " + parent.string() +
+                                           " does not exist");
+      if (std::filesystem::is_directory(p))
+        throw phasemesh::Invalid_parameter("output " + p + " is a folder");
+    }
+  }
+
+  /// Writes every output with write(path extension, stream), then renames
+  /// them all into place; on any failure nothing is left behind.
+  void write(const std::function<void(const std::string&, std::ostream&)>& writer) const {
+    std::vector<std::unique_ptr<phasemesh::internal::Temporary_file>> files;
+    for (const auto& p : paths_) {
+      files.push_back(std::make_unique<phasemesh::internal::Temporary_file>(p));
+      phasemesh::internal::write_temporary(
+          *files.back(), [&](std::ostream& out) { writer(extension(p), out); });
+    }
+    for (auto& f : files) f->commit();
+  }
+
+  static std::string extension(const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return e.empty() ? e : e.substr(1);
+  }
+
+private:
+  std::string allowed_list() const {
+    std::string s;
+    for (const auto& a : allowed_) s += (s.empty() ? "." : ", .") + a;
+    return s;
+  }
+
+  std::vector<std::string> allowed_;
+  std::vector<std::string> paths_;
+};
+
+/// Writes `mesh` in the format named by `extension`.
+inline void write_mesh(const std::string& extension, std::ostream& out, const Mesh& mesh,
+                       const phasemesh::Label_image& image) {
+  const phasemesh::Domain domain = phasemesh::domain_of(image);
+  if (extension == "json")
+    phasemesh::write_skeleton_json(out, mesh, domain);
+  else if (extension == "vtu")
+    phasemesh::write_vtu(out, mesh);
+  else if (extension == "svg")
+    phasemesh::write_svg(out, mesh, image);
+  else
+    throw phasemesh::Invalid_parameter("unknown output format ." + extension);
+}
+
+/// The one-line JSON summary of a skeleton.
+inline nlohmann::ordered_json summary(const Mesh& mesh, double seconds) {
+  nlohmann::ordered_json j;
+  j["nodes"] = mesh.number_of_vertices();
+  j["elements"] = mesh.number_of_faces();
+  j["triangles"] = phasemesh::number_of_faces_of_degree(mesh, 3);
+  j["quads"] = phasemesh::number_of_faces_of_degree(mesh, 4);
+  j["illegal"] = phasemesh::number_of_illegal_elements(mesh);
+  j["seconds"] = seconds;
+  return j;
+}
+
+} // namespace phasemesh_tool
+
+#endif // PHASEMESH_EXAMPLES_TOOL_H

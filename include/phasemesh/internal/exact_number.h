@@ -1,0 +1,33 @@
+// phasemesh/internal/exact_number.h -- the exact value behind a number:
+// x.exact() for CGAL's lazy numbers, x itself otherwise. Sums of many lazy
+// numbers are formed on these values, because a long chain of lazy additions
+// recurses as deep as the chain is long when it is finally evaluated. Not
+// documented API.
+#ifndef PHASEMESH_INTERNAL_EXACT_NUMBER_H
+#define PHASEMESH_INTERNAL_EXACT_NUMBER_H
+
+#include <CGAL/Lazy_exact_nt.h>
+
+#include <type_traits>
+#include <utility>
+
+namespace phasemesh {
+namespace internal {
+
+template <class NT>
+const NT& exact_value(const NT& x) {
+  return x;
+}
+
+template <class ET>
+const ET& exact_value(const CGAL::Lazy_exact_nt<ET>& x) {
+  return x.exact();
+}
+
+template <class NT>
+using Exact_value_type = std::decay_t<decltype(exact_value(std::declval<NT>()))>;
+
+} // namespace internal
+} // namespace phasemesh
+
+#endif // PHASEMESH_INTERNAL_EXACT_NUMBER_H

@@ -1,0 +1,17 @@
+// phasemesh/internal/parameters_interface.h -- the list of phasemesh's own
+// named parameters, as an X-macro: PHASEMESH_add_named_parameter(tag type,
+// tag value, function name). Included by phasemesh/named_function_parameters.h
+// with a definition of the macro; never include it anywhere else.
+//
+// Rules (see doc/named_parameters.md): a name that CGAL already has
+// (random_seed, number_of_iterations, verbose, visitor, geom_traits,
+// vertex_point_map, vertex_is_constrained_map, ...) is reused from CGAL and
+// never added here; only new meanings get a new name.
+
+// Grid construction (phasemesh/grid_skeleton.h)
+PHASEMESH_add_named_parameter(element_shape_t, element_shape, element_shape)
+PHASEMESH_add_named_parameter(arrangement_t, arrangement, arrangement)
+
+// Property maps of the skeleton (phasemesh/skeleton.h)
+PHASEMESH_add_named_parameter(vertex_pinned_t, vertex_pinned, vertex_pinned_map)
+PHASEMESH_add_named_parameter(vertex_mobility_t, vertex_mobility, vertex_mobility_map)

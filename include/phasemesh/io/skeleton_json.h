@@ -1,0 +1,327 @@
+// phasemesh/io/skeleton_json.h -- reading and writing skeletons as JSON, in the
+// format of OOF2's reference skeletons (doc/file_formats.md):
+//
+//   { "microstructure": {"size": [W, H], "isize": [nx, ny]},
+//     "nodes": [[x, y], ...],                 // physical coordinates
+//     "elements": [[n0, n1, n2(, n3)], ...],  // counter-clockwise node ids
+//     "pinned": [ids],
+//     "point_boundaries": {"bottomleft": [id], ...},
+//     "edge_boundaries": {"bottom": [[a, b], ...], ...} }
+//
+// Reading (read_skeleton_json) replaces the content of the mesh and returns
+// the domain; node mobility follows from exact coordinates (x == 0 or W fixes
+// x, y == 0 or H fixes y), "pinned" sets v:pinned. The boundaries are the four
+// corners and the four sides of the domain, each side a chain of segments
+// running counter-clockwise around it (bottom left to right, right upward, top
+// right to left, left downward): phasemesh derives them from the geometry, so
+// a file's boundaries must be exactly those; any other named boundary is
+// refused rather than dropped. An "origin" string is kept in the returned
+// information. Throws Format_error (the mesh untouched) for invalid JSON, a
+// missing or mistyped key, a non-positive or non-finite size, a node outside
+// the domain, an element that is not 3 or 4 distinct valid node ids, elements
+// that do not form a valid polygon mesh, or boundaries that differ from the
+// geometry; File_error if the file cannot be read.
+//
+// Writing (write_skeleton_json) numbers the nodes and elements in the order of
+// the mesh, prints coordinates as the nearest doubles in shortest round-trip
+// form (exact for coordinates that are doubles), and derives the boundaries.
+// The path overload writes atomically (a temporary file renamed when
+// complete).
+#ifndef PHASEMESH_IO_SKELETON_JSON_H
+#define PHASEMESH_IO_SKELETON_JSON_H
+
+#include <phasemesh/domain.h>
+#include <phasemesh/exceptions.h>
+#include <phasemesh/internal/io/read_file.h>
+#include <phasemesh/internal/io/write_file.h>
+#include <phasemesh/skeleton.h>
+#include <phasemesh/version.h>
+
+#include <CGAL/Kernel_traits.h>
+#include <CGAL/number_utils.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <istream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace phasemesh {
+
+/// What a skeleton file says besides the mesh.
+struct Skeleton_file_info {
+  Domain domain;      ///< "microstructure": size and isize
+  std::string origin; ///< "origin", if present
+};
+
+namespace internal {
+
+/// The corners and sides of a skeleton's domain, as node-index lists.
+struct Skeleton_boundaries {
+  std::map<std::string, std::size_t> corners;
+  std::map<std::string, std::vector<std::array<std::size_t, 2>>> sides;
+};
+
+template <class Mesh, class IndexOf>
+Skeleton_boundaries skeleton_boundaries(const Mesh& mesh, const Domain& domain,
+                                        const IndexOf& index_of) {
+  using Point = typename Mesh::Point;
+  using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
+  const FT zero(0), width(domain.width), height(domain.height);
+  Skeleton_boundaries b;
+  for (auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    const bool left = p.x() == zero, right = p.x() == width;
+    const bool bottom = p.y() == zero, top = p.y() == height;
+    if (left && bottom) b.corners["bottomleft"] = index_of(v);
+    if (right && bottom) b.corners["bottomright"] = index_of(v);
+    if (left && top) b.corners["topleft"] = index_of(v);
+    if (right && top) b.corners["topright"] = index_of(v);
+  }
+  // Border segments in counter-clockwise order around the domain, keyed by
+  // the position of their start along the side.
+  std::map<std::string, std::vector<std::pair<FT, std::array<std::size_t, 2>>>> keyed;
+  for (auto h : mesh.halfedges()) {
+    if (!mesh.is_border(h)) continue;
+    const auto inner = mesh.opposite(h);
+    const Point& a = mesh.point(mesh.source(inner));
+    const Point& c = mesh.point(mesh.target(inner));
+    const std::array<std::size_t, 2> s{index_of(mesh.source(inner)), index_of(mesh.target(inner))};
+    if (a.y() == zero && c.y() == zero) keyed["bottom"].push_back({a.x(), s});
+    else if (a.x() == width && c.x() == width) keyed["right"].push_back({a.y(), s});
+    else if (a.y() == height && c.y() == height) keyed["top"].push_back({-a.x(), s});
+    else if (a.x() == zero && c.x() == zero) keyed["left"].push_back({-a.y(), s});
+  }
+  for (auto& [name, segments] : keyed) {
+    std::sort(segments.begin(), segments.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& s : segments) b.sides[name].push_back(s.second);
+  }
+  return b;
+}
+
+inline const nlohmann::json& json_member(const nlohmann::json& object, const char* key,
+                                         const char* where) {
+  if (!object.is_object() || !object.contains(key))
+    throw Format_error(std::string("skeleton file: ") + where + " has no \"" + key + "\"");
+  return object.at(key);
+}
+
+inline double json_finite(const nlohmann::json& value, const std::string& what) {
+  if (!value.is_number()) throw Format_error("skeleton file: " + what + " is not a number");
+  const double d = value.get<double>();
+  if (!std::isfinite(d)) throw Format_error("skeleton file: " + what + " is not finite");
+  return d;
+}
+
+inline std::size_t json_index(const nlohmann::json& value, std::size_t limit,
+                              const std::string& what) {
+  if (!value.is_number_integer() || value.get<long long>() < 0 ||
+      std::size_t(value.get<long long>()) >= limit)
+    throw Format_error("skeleton file: " + what + " is not a node index in [0, " +
+                       std::to_string(limit) + ")");
+  return std::size_t(value.get<long long>());
+}
+
+} // namespace internal
+
+/// Reads a skeleton from JSON text (see the file comment).
+template <class Mesh>
+Skeleton_file_info read_skeleton_json(std::istream& in, Mesh& mesh) {
+  using Point = typename Mesh::Point;
+  using Kernel = typename CGAL::Kernel_traits<Point>::Kernel;
+  using FT = typename Kernel::FT;
+  using Vertex = typename Mesh::Vertex_index;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Format_error(std::string("skeleton file is not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw Format_error("skeleton file: the top level is not a JSON object");
+
+  Skeleton_file_info info;
+  if (j.contains("origin") && j["origin"].is_string()) info.origin = j["origin"].get<std::string>();
+  const auto& micro = internal::json_member(j, "microstructure", "the file");
+  const auto& size = internal::json_member(micro, "size", "\"microstructure\"");
+  const auto& isize = internal::json_member(micro, "isize", "\"microstructure\"");
+  if (!size.is_array() || size.size() != 2 || !isize.is_array() || isize.size() != 2)
+    throw Format_error("skeleton file: \"size\" and \"isize\" must be arrays of two numbers");
+  info.domain.width = internal::json_finite(size[0], "the width");
+  info.domain.height = internal::json_finite(size[1], "the height");
+  for (int k = 0; k < 2; ++k)
+    if (!isize[k].is_number_integer() || isize[k].get<long long>() <= 0)
+      throw Format_error("skeleton file: \"isize\" must be two positive integers");
+  info.domain.pixels_x = std::size_t(isize[0].get<long long>());
+  info.domain.pixels_y = std::size_t(isize[1].get<long long>());
+  try {
+    check_domain(info.domain);
+  } catch (const Invalid_parameter& e) {
+    throw Format_error(std::string("skeleton file: ") + e.what());
+  }
+
+  const auto& nodes = internal::json_member(j, "nodes", "the file");
+  const auto& elements = internal::json_member(j, "elements", "the file");
+  if (!nodes.is_array() || !elements.is_array())
+    throw Format_error("skeleton file: \"nodes\" and \"elements\" must be arrays");
+  const FT zero(0), width(info.domain.width), height(info.domain.height);
+  Mesh result;
+  std::vector<Vertex> vertex;
+  vertex.reserve(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const auto& n = nodes[k];
+    const std::string what = "node " + std::to_string(k);
+    if (!n.is_array() || n.size() != 2)
+      throw Format_error("skeleton file: " + what + " is not a pair [x, y]");
+    const FT x(internal::json_finite(n[0], what + " x")), y(internal::json_finite(n[1], what + " y"));
+    if (x < zero || x > width || y < zero || y > height)
+      throw Format_error("skeleton file: " + what + " lies outside the domain");
+    vertex.push_back(result.add_vertex(Point(x, y)));
+  }
+  for (std::size_t k = 0; k < elements.size(); ++k) {
+    const auto& e = elements[k];
+    const std::string what = "element " + std::to_string(k);
+    if (!e.is_array() || (e.size() != 3 && e.size() != 4))
+      throw Format_error("skeleton file: " + what + " does not have 3 or 4 nodes");
+    std::vector<Vertex> corners;
+    for (const auto& id : e) corners.push_back(vertex[internal::json_index(id, vertex.size(), what)]);
+    std::vector<Vertex> sorted(corners);
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      throw Format_error("skeleton file: " + what + " repeats a node");
+    if (result.add_face(corners) == Mesh::null_face())
+      throw Format_error("skeleton file: " + what +
+                         " cannot be added (the elements do not form a manifold mesh with "
+                         "consistent counter-clockwise orientation)");
+  }
+  auto pinned = pinned_map(result);
+  if (j.contains("pinned")) {
+    if (!j["pinned"].is_array()) throw Format_error("skeleton file: \"pinned\" is not an array");
+    for (const auto& id : j["pinned"])
+      put(pinned, vertex[internal::json_index(id, vertex.size(), "a pinned node")], true);
+  }
+  assign_boundary_mobility(result, info.domain);
+
+  // The boundaries of the file must be the ones the geometry gives.
+  const auto derived = internal::skeleton_boundaries(
+      result, info.domain, [](Vertex v) { return std::size_t(v); });
+  if (j.contains("point_boundaries")) {
+    const auto& pb = j["point_boundaries"];
+    if (!pb.is_object()) throw Format_error("skeleton file: \"point_boundaries\" is not an object");
+    for (const auto& [name, ids] : pb.items()) {
+      const auto found = derived.corners.find(name);
+      if (found == derived.corners.end())
+        throw Format_error("skeleton file: point boundary \"" + name +
+                           "\" is not a corner of the domain; phasemesh supports only the "
+                           "corners bottomleft, bottomright, topleft and topright");
+      if (!ids.is_array() || ids.size() != 1 ||
+          internal::json_index(ids[0], vertex.size(), "point boundary " + name) != found->second)
+        throw Format_error("skeleton file: point boundary \"" + name +
+                           "\" is not the node at that corner");
+    }
+  }
+  if (j.contains("edge_boundaries")) {
+    const auto& eb = j["edge_boundaries"];
+    if (!eb.is_object()) throw Format_error("skeleton file: \"edge_boundaries\" is not an object");
+    for (const auto& [name, segments] : eb.items()) {
+      const auto found = derived.sides.find(name);
+      if (name != "top" && name != "bottom" && name != "left" && name != "right")
+        throw Format_error("skeleton file: edge boundary \"" + name +
+                           "\" is not a side of the domain; phasemesh supports only the sides "
+                           "top, bottom, left and right");
+      std::vector<std::array<std::size_t, 2>> given;
+      if (!segments.is_array())
+        throw Format_error("skeleton file: edge boundary \"" + name + "\" is not an array");
+      for (const auto& s : segments) {
+        if (!s.is_array() || s.size() != 2)
+          throw Format_error("skeleton file: edge boundary \"" + name + "\" has a bad segment");
+        given.push_back({internal::json_index(s[0], vertex.size(), "edge boundary " + name),
+                         internal::json_index(s[1], vertex.size(), "edge boundary " + name)});
+      }
+      if (found == derived.sides.end() || found->second != given)
+        throw Format_error("skeleton file: edge boundary \"" + name +
+                           "\" is not the chain of border segments on that side");
+    }
+  }
+  mesh = std::move(result);
+  return info;
+}
+
+/// Reads a skeleton from a JSON file (see the file comment).
+template <class Mesh>
+Skeleton_file_info read_skeleton_json(const std::string& path, Mesh& mesh) {
+  const std::vector<unsigned char> bytes = internal::read_file_bytes(path);
+  std::string text(bytes.begin(), bytes.end());
+  std::istringstream in(text);
+  try {
+    return read_skeleton_json(in, mesh);
+  } catch (const Format_error& e) {
+    throw Format_error(path + ": " + e.what());
+  }
+}
+
+/// Writes `mesh` over `domain` as JSON text (see the file comment).
+template <class Mesh>
+void write_skeleton_json(std::ostream& out, const Mesh& mesh, const Domain& domain,
+                         const std::string& origin = "phasemesh " PHASEMESH_VERSION_STRING) {
+  using Vertex = typename Mesh::Vertex_index;
+  check_domain(domain);
+  std::vector<std::size_t> index(mesh.num_vertices() + mesh.number_of_removed_vertices(), 0);
+  std::size_t next = 0;
+  nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+  for (Vertex v : mesh.vertices()) {
+    index[std::size_t(v)] = next++;
+    const auto& p = mesh.point(v);
+    nodes.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
+  }
+  auto index_of = [&](Vertex v) { return index[std::size_t(v)]; };
+  nlohmann::ordered_json elements = nlohmann::ordered_json::array();
+  for (auto f : mesh.faces()) {
+    nlohmann::ordered_json e = nlohmann::ordered_json::array();
+    for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) e.push_back(index_of(v));
+    elements.push_back(std::move(e));
+  }
+  nlohmann::ordered_json pinned = nlohmann::ordered_json::array();
+  if (const auto map = internal::find_property_map<Vertex, bool>(mesh, "v:pinned"))
+    for (Vertex v : mesh.vertices())
+      if (get(*map, v)) pinned.push_back(index_of(v));
+  const auto b = internal::skeleton_boundaries(mesh, domain, index_of);
+  nlohmann::ordered_json points = nlohmann::ordered_json::object();
+  for (const auto& [name, id] : b.corners) points[name] = {id};
+  nlohmann::ordered_json sides = nlohmann::ordered_json::object();
+  for (const auto& [name, segments] : b.sides) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& s : segments) list.push_back({s[0], s[1]});
+    sides[name] = std::move(list);
+  }
+  nlohmann::ordered_json j;
+  j["origin"] = origin;
+  j["microstructure"] = {{"size", {domain.width, domain.height}},
+                         {"isize", {domain.pixels_x, domain.pixels_y}}};
+  j["nodes"] = std::move(nodes);
+  j["elements"] = std::move(elements);
+  j["pinned"] = std::move(pinned);
+  j["point_boundaries"] = std::move(points);
+  j["edge_boundaries"] = std::move(sides);
+  out << j.dump() << '\n';
+}
+
+/// Writes `mesh` over `domain` to a JSON file, atomically.
+template <class Mesh>
+void write_skeleton_json(const std::string& path, const Mesh& mesh, const Domain& domain) {
+  internal::write_file_atomically(
+      path, [&](std::ostream& out) { write_skeleton_json(out, mesh, domain); });
+}
+
+} // namespace phasemesh
+
+#endif // PHASEMESH_IO_SKELETON_JSON_H

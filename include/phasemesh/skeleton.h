@@ -1,0 +1,103 @@
+// phasemesh/skeleton.h -- the skeleton: a CGAL::Surface_mesh of 2D points whose
+// faces are counter-clockwise triangles and quadrilaterals (OOF2's elements),
+// with the property maps phasemesh keeps on it.
+//
+// Property maps (create-or-get through the functions below):
+// | name           | key    | value          | meaning                                   |
+// |----------------|--------|----------------|-------------------------------------------|
+// | v:pinned       | vertex | bool           | a pinned node never moves (default false) |
+// | v:mobility     | vertex | Mobility       | which coordinates may move (boundary)     |
+// | f:category     | face   | int            | dominant category, -1 if unknown/illegal  |
+// | f:homogeneity  | face   | double         | homogeneity H in [0, 1]                   |
+//
+// Mobility follows OOF2 (reference/oof2-method.md section 1.2): it is decided
+// from exact coordinates when a node is made, x is fixed iff x == 0 or x == W,
+// y is fixed iff y == 0 or y == H. So edge nodes slide along their side and
+// corners never move, and a fixed coordinate stays exactly equal to the side's
+// coordinate in every kernel because it is never recomputed.
+#ifndef PHASEMESH_SKELETON_H
+#define PHASEMESH_SKELETON_H
+
+#include <phasemesh/domain.h>
+#include <phasemesh/internal/property_maps.h>
+
+#include <CGAL/Surface_mesh.h>
+
+#include <cstdint>
+#include <optional>
+
+namespace phasemesh {
+
+/// The skeleton type for a CGAL kernel: faces are CCW triangles and quads.
+template <class Kernel>
+using Skeleton = CGAL::Surface_mesh<typename Kernel::Point_2>;
+
+/// Which coordinates of a node may move. A bit set: x = 1, y = 2.
+enum class Mobility : std::uint8_t {
+  fixed = 0,  ///< a corner of the domain: never moves
+  x_only = 1, ///< on the bottom or top side: slides along x
+  y_only = 2, ///< on the left or right side: slides along y
+  free = 3    ///< an interior node
+};
+
+inline bool can_move_x(Mobility m) { return (std::uint8_t(m) & 1u) != 0; }
+inline bool can_move_y(Mobility m) { return (std::uint8_t(m) & 2u) != 0; }
+
+/// The mobility of a node at `p` in `domain`, from exact coordinates.
+template <class Point>
+Mobility boundary_mobility(const Point& p, const Domain& domain) {
+  using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
+  const bool x_fixed = p.x() == FT(0) || p.x() == FT(domain.width);
+  const bool y_fixed = p.y() == FT(0) || p.y() == FT(domain.height);
+  return Mobility((x_fixed ? 0u : 1u) | (y_fixed ? 0u : 2u));
+}
+
+/// The map v:pinned of `mesh` (created, all false, if absent).
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Vertex_index, bool> pinned_map(Mesh& mesh) {
+  return internal::get_or_create_property_map<typename Mesh::Vertex_index, bool>(mesh, "v:pinned",
+                                                                                 false);
+}
+
+/// The map v:mobility of `mesh` (created, all Mobility::free, if absent).
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Vertex_index, Mobility>
+mobility_map(Mesh& mesh) {
+  return internal::get_or_create_property_map<typename Mesh::Vertex_index, Mobility>(
+      mesh, "v:mobility", Mobility::free);
+}
+
+/// The map f:category of `mesh` (created, all -1, if absent).
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Face_index, int> category_map(Mesh& mesh) {
+  return internal::get_or_create_property_map<typename Mesh::Face_index, int>(mesh, "f:category",
+                                                                              -1);
+}
+
+/// The map f:homogeneity of `mesh` (created, all 0, if absent).
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Face_index, double>
+homogeneity_map(Mesh& mesh) {
+  return internal::get_or_create_property_map<typename Mesh::Face_index, double>(
+      mesh, "f:homogeneity", 0.0);
+}
+
+/// Sets v:mobility of every node of `mesh` from its position in `domain`.
+template <class Mesh>
+void assign_boundary_mobility(Mesh& mesh, const Domain& domain) {
+  auto mobility = mobility_map(mesh);
+  for (auto v : mesh.vertices()) put(mobility, v, boundary_mobility(mesh.point(v), domain));
+}
+
+/// Number of faces of `mesh` with `degree` sides.
+template <class Mesh>
+std::size_t number_of_faces_of_degree(const Mesh& mesh, std::size_t degree) {
+  std::size_t n = 0;
+  for (auto f : mesh.faces())
+    if (mesh.degree(f) == degree) ++n;
+  return n;
+}
+
+} // namespace phasemesh
+
+#endif // PHASEMESH_SKELETON_H

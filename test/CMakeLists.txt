@@ -1,0 +1,45 @@
+# The test suite: one Catch2 executable from a few fat translation units (each
+# runs its cases over Epick, Epeck and Simple_cartesian<double>), a compile
+# check of every header on its own, the command-line tool's behaviour, files
+# read back by an independent reader, and find_package from an installed tree.
+find_package(Catch2 2.13 REQUIRED)
+
+add_executable(phasemesh_tests
+  test_images.cpp
+  test_skeleton.cpp
+  test_named_parameters.cpp)
+target_link_libraries(phasemesh_tests PRIVATE phasemesh::io Catch2::Catch2WithMain)
+target_compile_definitions(phasemesh_tests PRIVATE
+  PHASEMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+add_test(NAME unit_tests COMMAND phasemesh_tests)
+
+# Every header compiles on its own (and twice: include guards).
+file(GLOB_RECURSE PHASEMESH_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     ${PROJECT_SOURCE_DIR}/include/phasemesh/*.h)
+# The X-macro list is included only with its macro defined.
+list(REMOVE_ITEM PHASEMESH_HEADERS phasemesh/internal/parameters_interface.h)
+set(PHASEMESH_HEADER_CHECKS)
+foreach(header ${PHASEMESH_HEADERS})
+  string(MAKE_C_IDENTIFIER ${header} name)
+  set(source ${CMAKE_CURRENT_BINARY_DIR}/header_check/${name}.cpp)
+  file(WRITE ${source}.in "#include <${header}>\n#include <${header}>\n")
+  configure_file(${source}.in ${source} COPYONLY)
+  list(APPEND PHASEMESH_HEADER_CHECKS ${source})
+endforeach()
+add_library(phasemesh_header_checks OBJECT ${PHASEMESH_HEADER_CHECKS})
+target_link_libraries(phasemesh_header_checks PRIVATE phasemesh::io)
+
+if(TARGET phasemesh_tool)
+  add_test(NAME command_line_tool
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:phasemesh_tool>
+                   ${PHASEMESH_DATA_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
+add_test(NAME find_package_from_install
+         COMMAND ${CMAKE_COMMAND}
+                 -DPHASEMESH_BINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DPACKAGE_TEST_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                 -DDATA_DIR=${PHASEMESH_DATA_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)

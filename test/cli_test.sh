@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# test/cli_test.sh TOOL DATA_DIR TEST_DIR -- the command-line tool's contract:
+# a one-line JSON summary on success, files an independent reader opens, and
+# on bad input a non-zero exit, exactly one line on stderr and no file left.
+set -u
+tool=$1; data=$2; testdir=$3
+python=/usr/bin/python3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0; failed=0
+ok() { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAILED: $*"; }
+
+# --- success ---------------------------------------------------------------
+out=$("$tool" grid "$data/small.ppm" --nx 8 --ny 8 --size 20 20 -o "$work/g.json" -o "$work/g.vtu" -o "$work/g.svg" 2>"$work/err")
+status=$?
+if [ $status -eq 0 ] && [ ! -s "$work/err" ]; then ok; else bad "grid exits 0 quietly ($status: $(cat "$work/err"))"; fi
+if [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] && "$python" - "$out" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+assert s["nodes"] == 81 and s["elements"] == 64 and s["quads"] == 64 and s["triangles"] == 0, s
+assert s["illegal"] == 0 and s["seconds"] >= 0, s
+PY
+then ok; else bad "grid summary: $out"; fi
+if "$python" "$testdir/check_mesh_files.py" "$work/g.vtu" 81 quad=64 && \
+   "$python" -c "import json,sys; j=json.load(open(sys.argv[1])); assert len(j['nodes'])==81 and j['microstructure']['size']==[20.0,20.0]" "$work/g.json" && \
+   "$python" -c "import sys,xml.dom.minidom as m; m.parse(sys.argv[1])" "$work/g.svg"; then ok; else bad "output files"; fi
+if [ "$(ls -A "$work" | grep -c tmp)" -eq 0 ]; then ok; else bad "temporary files left"; fi
+
+out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
+if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
+out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")
+if [ $? -eq 0 ] && [[ $out == *'"elements":12'* ]]; then ok; else bad "threshold grid: $out"; fi
+
+if "$tool" --help | grep -q grid && "$tool" grid --help | grep -q -- --triangles; then ok; else bad "--help"; fi
+if "$tool" --version | grep -q '^[0-9]'; then ok; else bad "--version"; fi
+
+# --- refusals: non-zero, one line on stderr, nothing written --------------
+printf 'hello\n' > "$work/text.png"
+: > "$work/empty.png"
+head -c 3000 "$data/small.ppm" > "$work/truncated.ppm"
+head -c 200 "$data/composition.png" > "$work/truncated.png"
+printf 'P5\n0 0\n255\n' > "$work/zero.pgm"
+printf 'GIF89a\001\000\001\000' > "$work/image.gif"
+mkdir "$work/out"
+refuse() {
+  local what=$1; shift
+  "$tool" "$@" >"$work/stdout" 2>"$work/stderr"
+  local status=$?
+  local lines; lines=$(wc -l <"$work/stderr")
+  local left; left=$(ls -A "$work/out" | wc -l)
+  if [ $status -ne 0 ] && [ "$lines" -eq 1 ] && [ "$left" -eq 0 ] && [ ! -s "$work/stdout" ]; then
+    ok
+  else
+    bad "$what: status $status, $lines stderr lines, $left files left: $(cat "$work/stderr")"
+  fi
+  rm -rf "$work/out"/* "$work/out"/.[!.]* 2>/dev/null
+}
+o="$work/out/m.json"
+refuse "missing image" grid "$work/nope.png" --nx 2 --ny 2 -o "$o"
+refuse "image is a folder" grid "$work" --nx 2 --ny 2 -o "$o"
+refuse "empty file" grid "$work/empty.png" --nx 2 --ny 2 -o "$o"
+refuse "text named .png" grid "$work/text.png" --nx 2 --ny 2 -o "$o"
+refuse "truncated PPM" grid "$work/truncated.ppm" --nx 2 --ny 2 -o "$o"
+refuse "truncated PNG" grid "$work/truncated.png" --nx 2 --ny 2 -o "$o"
+refuse "0x0 image" grid "$work/zero.pgm" --nx 2 --ny 2 -o "$o"
+refuse "unsupported format" grid "$work/image.gif" --nx 2 --ny 2 -o "$o"
+refuse "zero elements" grid "$data/small.ppm" --nx 0 --ny 2 -o "$o"
+refuse "negative elements" grid "$data/small.ppm" --nx -3 --ny 2 -o "$o"
+refuse "non-numeric elements" grid "$data/small.ppm" --nx abc --ny 2 -o "$o"
+refuse "too many elements" grid "$data/small.ppm" --nx 100000 --ny 100000 -o "$o"
+refuse "zero size" grid "$data/small.ppm" --nx 2 --ny 2 --size 0 5 -o "$o"
+refuse "negative size" grid "$data/small.ppm" --nx 2 --ny 2 --size -1 5 -o "$o"
+refuse "nan size" grid "$data/small.ppm" --nx 2 --ny 2 --size nan 5 -o "$o"
+refuse "infinite size" grid "$data/small.ppm" --nx 2 --ny 2 --size inf 5 -o "$o"
+refuse "one size" grid "$data/small.ppm" --nx 2 --ny 2 --size 5 -o "$o"
+refuse "unknown arrangement" grid "$data/small.ppm" --nx 2 --ny 2 --triangles sideways -o "$o"
+refuse "unknown extension" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.xyz"
+refuse "one bad of two outputs" grid "$data/small.ppm" --nx 2 --ny 2 -o "$o" -o "$work/out/m.xyz"
+refuse "same output twice" grid "$data/small.ppm" --nx 2 --ny 2 -o "$o" -o "$o"
+refuse "missing output folder" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/none/m.json"
+refuse "no output" grid "$data/small.ppm" --nx 2 --ny 2
+refuse "labels on a colour image" grid "$data/small.ppm" --labels --nx 2 --ny 2 -o "$o"
+refuse "labels and threshold" grid "$data/K1_small.pgm" --labels --threshold-grey 9 --nx 2 --ny 2 -o "$o"
+refuse "unknown option" grid "$data/small.ppm" --nx 2 --ny 2 --frobnicate -o "$o"
+refuse "unknown subcommand" frobnicate -o "$o"
+refuse "no subcommand"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
