@@ -43,3 +43,8 @@ add_test(NAME find_package_from_install
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
                  -DDATA_DIR=${PHASEMESH_DATA_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+
+# scripts/demo writes files an independent reader opens.
+add_test(NAME demo_outputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/demo_test)
