@@ -7,7 +7,8 @@ find_package(Catch2 2.13 REQUIRED)
 add_executable(phasemesh_tests
   test_images.cpp
   test_skeleton.cpp
-  test_named_parameters.cpp)
+  test_named_parameters.cpp
+  test_element_geometry.cpp)
 target_link_libraries(phasemesh_tests PRIVATE phasemesh::io Catch2::Catch2WithMain)
 target_compile_definitions(phasemesh_tests PRIVATE
   PHASEMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

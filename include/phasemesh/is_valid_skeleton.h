@@ -107,14 +107,10 @@ Skeleton_check check_skeleton(const Mesh& mesh, const Domain& domain,
   // Summed in the exact number type (internal::exact_value), not as a chain of lazy
   // sums: under Epeck a chain of many thousand lazy additions would recurse
   // that deep when it is finally evaluated.
-  auto area = gt.compute_area_2_object();
   using Exact = internal::Exact_value_type<FT>;
   Exact total(0);
-  for (auto f : faces(mesh)) {
-    const auto e = internal::element_points(f, mesh, vpm);
-    total += internal::exact_value(area(e[0], e[1], e[2]));
-    if (e.size == 4) total += internal::exact_value(area(e[0], e[2], e[3]));
-  }
+  for (auto f : faces(mesh))
+    total += internal::exact_value(internal::element_area(internal::element_points(f, mesh, vpm), gt));
   const Exact expected = internal::exact_value(width * height);
   const bool tiles = CGAL::Algebraic_structure_traits<FT>::Is_exact::value
                          ? total == expected

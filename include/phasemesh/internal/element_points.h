@@ -35,6 +35,17 @@ auto element_points(typename boost::graph_traits<Mesh>::face_descriptor f, const
   return e;
 }
 
+/// OOF2's element area: half the cross product for a triangle,
+/// area(p0, p1, p2) + area(p0, p2, p3) for a quad (signed, so an inverted
+/// element has a negative area). Computed through the traits' Compute_area_2.
+template <class Point, class GeomTraits>
+typename GeomTraits::FT element_area(const Element_points<Point>& e, const GeomTraits& gt) {
+  auto area = gt.compute_area_2_object();
+  typename GeomTraits::FT a = area(e[0], e[1], e[2]);
+  if (e.size == 4) a += area(e[0], e[2], e[3]);
+  return a;
+}
+
 } // namespace internal
 } // namespace phasemesh
 

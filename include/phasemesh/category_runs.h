@@ -1,0 +1,102 @@
+// phasemesh/category_runs.h -- Category_runs: an image's pixel categories as
+// run-length rows, built once from any model of ImageSamplingTraits and then
+// shared by everything that measures elements against the image (category
+// areas, homogeneity, transition points).
+//
+// Row j (from the bottom) is stored as the columns where a run of equal pixels
+// starts and the category of each run. Building costs one pass over the
+// pixels; memory is 8 bytes per run (a 150 x 150 image with 8 grains has a few
+// hundred runs). category(i, j) is a binary search in row j; runs_in(j, a, b)
+// lists the run starts in [a, b) in order.
+#ifndef PHASEMESH_CATEGORY_RUNS_H
+#define PHASEMESH_CATEGORY_RUNS_H
+
+#include <phasemesh/assertions.h>
+#include <phasemesh/domain.h>
+#include <phasemesh/exceptions.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace phasemesh {
+
+class Category_runs {
+public:
+  using Category = std::uint32_t;
+
+  /// One run: the first column and the category of its pixels.
+  struct Run {
+    std::uint32_t start;
+    Category category;
+  };
+
+  /// Builds the runs of `image`, a model of ImageSamplingTraits. Throws
+  /// Invalid_parameter if the image's sizes are out of range or a category
+  /// is not below number_of_categories().
+  template <class ImageSamplingTraits>
+  explicit Category_runs(const ImageSamplingTraits& image) : domain_(domain_of(image)) {
+    number_of_categories_ = std::size_t(image.number_of_categories());
+    const std::size_t nx = domain_.pixels_x, ny = domain_.pixels_y;
+    row_begin_.reserve(ny + 1);
+    for (std::size_t j = 0; j < ny; ++j) {
+      row_begin_.push_back(runs_.size());
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t c = std::size_t(image.category(i, j));
+        if (c >= number_of_categories_)
+          throw Invalid_parameter("pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                                  ") has category " + std::to_string(c) + ", but the image has " +
+                                  std::to_string(number_of_categories_) + " categories");
+        if (i == 0 || runs_.back().category != c)
+          runs_.push_back(Run{std::uint32_t(i), Category(c)});
+      }
+    }
+    row_begin_.push_back(runs_.size());
+  }
+
+  /// The image's domain: physical size and pixel counts.
+  const Domain& domain() const { return domain_; }
+  std::size_t width() const { return domain_.pixels_x; }
+  std::size_t height() const { return domain_.pixels_y; }
+  std::size_t number_of_categories() const { return number_of_categories_; }
+  /// Total number of runs in all rows.
+  std::size_t number_of_runs() const { return runs_.size(); }
+
+  /// The runs of row j, left to right.
+  std::pair<const Run*, const Run*> row(std::size_t j) const {
+    PHASEMESH_precondition(j < height());
+    return {runs_.data() + row_begin_[j], runs_.data() + row_begin_[j + 1]};
+  }
+
+  /// Category of pixel (i, j). Precondition: i < width(), j < height().
+  Category category(std::size_t i, std::size_t j) const {
+    PHASEMESH_precondition(i < width() && j < height());
+    const auto r = row(j);
+    const Run* after = std::upper_bound(r.first, r.second, i, [](std::size_t column, const Run& run) {
+      return column < run.start;
+    });
+    return (after - 1)->category;
+  }
+
+  /// The runs of row j whose first column lies in [a, b), in order.
+  std::pair<const Run*, const Run*> runs_starting_in(std::size_t j, std::size_t a, std::size_t b) const {
+    const auto r = row(j);
+    auto by_start = [](const Run& run, std::size_t column) { return run.start < column; };
+    const Run* first = std::lower_bound(r.first, r.second, a, by_start);
+    const Run* last = std::lower_bound(first, r.second, b, by_start);
+    return {first, last};
+  }
+
+private:
+  Domain domain_;
+  std::size_t number_of_categories_ = 0;
+  std::vector<Run> runs_;
+  std::vector<std::size_t> row_begin_;
+};
+
+} // namespace phasemesh
+
+#endif // PHASEMESH_CATEGORY_RUNS_H

@@ -1,0 +1,318 @@
+// test/test_element_geometry.cpp -- exact category areas, homogeneity, energies
+// and skeleton statistics (OOF2 CHK2 and the derived per-element tables), over
+// Epick, Epeck and Simple_cartesian<double>.
+#include "brute_force.h"
+#include "test_support.h"
+
+#include <phasemesh/category_areas.h>
+#include <phasemesh/category_runs.h>
+#include <phasemesh/energy.h>
+#include <phasemesh/grid_skeleton.h>
+#include <phasemesh/homogeneity.h>
+#include <phasemesh/io/read_image.h>
+#include <phasemesh/io/skeleton_json.h>
+#include <phasemesh/skeleton_statistics.h>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+using namespace phasemesh_test;
+namespace params = phasemesh::parameters;
+using phasemesh::Category_runs;
+using phasemesh::Label_image;
+
+namespace {
+
+template <class K>
+constexpr bool is_exact() {
+  return CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+}
+
+template <class FT>
+void check_close(const FT& value, double expected, double tolerance) {
+  CHECK(std::abs(CGAL::to_double(value) - expected) <= tolerance * (std::max)(1.0, std::abs(expected)));
+}
+
+Label_image small_labels(double width, double height) {
+  phasemesh::Image_read_options labels;
+  labels.labels = true;
+  Label_image image = phasemesh::read_label_image(bundled("small_categories.pgm"), labels);
+  image.set_physical_size(width, height);
+  return image;
+}
+
+struct Csv_row {
+  double area;
+  bool illegal;
+  double homogeneity;
+  int category;
+  double shape_energy; // NaN when empty
+};
+
+std::vector<Csv_row> read_derived(const std::string& name) {
+  std::ifstream in(test_data("oof2-reference/derived/" + name + "_elements.csv"));
+  std::string line;
+  std::getline(in, line); // header
+  std::vector<Csv_row> rows;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    std::string cell;
+    while (std::getline(s, cell, ',')) cells.push_back(cell);
+    if (cells.size() == 6) cells.push_back("");
+    Csv_row r;
+    r.area = std::stod(cells[2]);
+    r.illegal = cells[3] == "1";
+    r.homogeneity = std::stod(cells[4]);
+    r.category = std::stoi(cells[5]);
+    r.shape_energy = cells[6].empty() ? NAN : std::stod(cells[6]);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("CHK2: every checkerboard triangle is exactly half and half", "[homogeneity][oof2][chk2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using FT = typename TestType::FT;
+  Label_image image = phasemesh::read_label_image(bundled("checkerboard.pgm"));
+  image.set_physical_size(10, 20);
+  const Category_runs runs(image);
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, phasemesh::domain_of(image), 3, 3,
+                                params::element_shape(phasemesh::Element_shape::triangle)
+                                    .arrangement(phasemesh::Arrangement::moderate));
+  REQUIRE(mesh.number_of_faces() == 18);
+  for (auto f : mesh.faces()) {
+    const auto h = phasemesh::element_homogeneity(f, mesh, runs);
+    const auto areas = phasemesh::element_category_areas(f, mesh, runs);
+    if constexpr (is_exact<TestType>()) {
+      CHECK(h.homogeneity == FT(1) / FT(2));
+      CHECK(areas.area_of(0) == areas.area_of(1));
+    } else {
+      check_close(h.homogeneity, 0.5, 1e-12);
+    }
+    CHECK(h.category == 0); // a tie goes to the lowest category
+  }
+}
+
+TEMPLATE_TEST_CASE("CHK2: homogeneity index 0.95 (GUI test 060001)", "[homogeneity][oof2][chk2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using FT = typename TestType::FT;
+  std::vector<Label_image::Category> categories(100, 0);
+  for (std::size_t j = 0; j <= 3; ++j)
+    for (std::size_t i = 0; i <= 4; ++i) categories[j * 10 + i] = 1;
+  Label_image two(10, 10, categories), one(10, 10);
+  two.set_physical_size(1, 1);
+  one.set_physical_size(1, 1);
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, phasemesh::domain_of(two), 4, 4);
+  const Category_runs runs(two);
+  CHECK(std::abs(phasemesh::skeleton_statistics(mesh, runs).homogeneity_index - 0.95) < 1e-12);
+  CHECK(phasemesh::skeleton_statistics(mesh, Category_runs(one)).homogeneity_index == 1.0);
+  FT exact_index(0);
+  for (auto f : mesh.faces())
+    exact_index += phasemesh::element_category_areas(f, mesh, runs).total *
+                   phasemesh::element_homogeneity(f, mesh, runs).homogeneity;
+  if constexpr (is_exact<TestType>()) CHECK(exact_index == FT(95) / FT(100));
+  else check_close(exact_index, 0.95, 1e-12);
+}
+
+TEMPLATE_TEST_CASE("CHK2: the derived per-element tables of OOF2's skeletons", "[homogeneity][oof2][chk2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const nlohmann::json summary = read_json(test_data("oof2-reference/derived/summary.json"));
+  for (const std::string name : {"modbase", "modtriangle", "refine_2", "splitquads", "autoskel",
+                                 "illegal_skeleton"}) {
+    INFO(name);
+    Mesh mesh;
+    const auto info = phasemesh::read_skeleton_json(reference_skeleton(name), mesh);
+    const Label_image image = name == "illegal_skeleton"
+                                  ? [&] {
+                                      Label_image one(10, 10);
+                                      one.set_physical_size(1, 1);
+                                      return one;
+                                    }()
+                                  : small_labels(info.domain.width, info.domain.height);
+    const Category_runs runs(image);
+    const std::vector<Csv_row> expected = read_derived(name);
+    const std::vector<phasemesh::Element_measure> measured = phasemesh::measure_elements(mesh, runs);
+    REQUIRE(measured.size() == expected.size());
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+      INFO("element " << k);
+      const auto& e = expected[k];
+      const auto& m = measured[k];
+      CHECK(std::abs(m.area - e.area) <= 1e-9 * (std::max)(1.0, std::abs(e.area)));
+      CHECK(m.illegal == e.illegal);
+      CHECK(std::abs(m.homogeneity - e.homogeneity) <= 1e-9);
+      CHECK(m.category == e.category);
+      if (!e.illegal) CHECK(std::abs(m.shape_energy - e.shape_energy) <= 1e-9);
+    }
+    const auto s = phasemesh::statistics_of(mesh, measured, info.domain);
+    const auto& r = summary[name];
+    CHECK(std::abs(s.homogeneity_index - r["homogeneity_index"].get<double>()) <= 1e-9);
+    CHECK(s.below_0_9 == r["n_h_lt_0p9"].get<std::size_t>());
+    CHECK(std::abs(s.mean_shape_energy - r["mean_shape_energy"].get<double>()) <= 1e-9);
+    CHECK(std::abs(s.max_shape_energy - r["max_shape_energy"].get<double>()) <= 1e-9);
+    CHECK(s.illegal == r["nillegal"].get<std::size_t>());
+    // The mean effective energy at alpha 0.5, through Element_view.
+    const phasemesh::Effective_energy energy(0.5);
+    double total = 0;
+    std::size_t legal = 0;
+    for (auto f : mesh.faces()) {
+      const auto corners = phasemesh::internal::element_points(f, mesh, get(CGAL::vertex_point, mesh));
+      const phasemesh::Element_view<TestType> view(corners.point.data(), corners.size, &runs);
+      if (view.illegal()) continue;
+      total += energy(view);
+      ++legal;
+    }
+    CHECK(std::abs(total / double(legal) - r["mean_E_alpha0p5"].get<double>()) <= 1e-9);
+  }
+  // OOF2's CHK2 figures for modbase.
+  Mesh modbase;
+  phasemesh::read_skeleton_json(reference_skeleton("modbase"), modbase);
+  const Category_runs runs(small_labels(20, 20));
+  const auto s = phasemesh::skeleton_statistics(modbase, runs);
+  CHECK(std::abs(s.homogeneity_index - 0.8171805556) < 1e-9);
+  CHECK(s.below_0_9 == 28);
+  std::size_t below_1 = 0;
+  for (const auto& m : phasemesh::measure_elements(modbase, runs)) below_1 += m.homogeneity < 1;
+  CHECK(below_1 == 40);
+}
+
+TEMPLATE_TEST_CASE("category areas equal brute-force clipping on random elements", "[areas][property]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Point = typename TestType::Point_2;
+  using FT = typename TestType::FT;
+  using NT = phasemesh::internal::Exact_value_type<FT>;
+  const TestType gt;
+  std::mt19937 random(20261213u);
+  std::size_t tested = 0, on_lines = 0;
+  // Several images: random categories, non-square pixels, 1 to 5 categories.
+  for (int image_number = 0; image_number < 20; ++image_number) {
+    const std::size_t nx = 3 + random() % 10, ny = 3 + random() % 10, k = 1 + random() % 5;
+    std::vector<Label_image::Category> categories(nx * ny);
+    for (auto& c : categories) c = Label_image::Category(random() % k);
+    Label_image image(nx, ny, categories);
+    const double width = double(nx) * (0.5 + double(random() % 4) * 0.25);
+    const double height = double(ny) * (0.5 + double(random() % 4) * 0.25);
+    image.set_physical_size(width, height);
+    const Category_runs runs(image);
+    const double dx = width / double(nx), dy = height / double(ny);
+    int made = 0;
+    while (made < 500) {
+      // Corners on a lattice of quarter pixels, so that many lie on pixel
+      // lines and pixel corners; with doubles these coordinates are exact.
+      auto corner = [&] {
+        return Point(double(random() % (4 * nx + 1)) * dx / 4, double(random() % (4 * ny + 1)) * dy / 4);
+      };
+      std::vector<Point> p;
+      const std::size_t n = 3 + random() % 2;
+      for (std::size_t c = 0; c < n; ++c) p.push_back(corner());
+      if (n == 3 && gt.orientation_2_object()(p[0], p[1], p[2]) == CGAL::RIGHT_TURN) std::swap(p[1], p[2]);
+      if (n == 4) {
+        const double cx = (CGAL::to_double(p[0].x()) + CGAL::to_double(p[1].x()) + CGAL::to_double(p[2].x()) + CGAL::to_double(p[3].x())) / 4;
+        const double cy = (CGAL::to_double(p[0].y()) + CGAL::to_double(p[1].y()) + CGAL::to_double(p[2].y()) + CGAL::to_double(p[3].y())) / 4;
+        std::sort(p.begin(), p.end(), [&](const Point& a, const Point& b) {
+          return std::atan2(CGAL::to_double(a.y()) - cy, CGAL::to_double(a.x()) - cx) <
+                 std::atan2(CGAL::to_double(b.y()) - cy, CGAL::to_double(b.x()) - cx);
+        });
+      }
+      if (phasemesh::is_illegal_polygon(p.data(), p.size(), gt)) continue;
+      ++made;
+      ++tested;
+      for (const Point& q : p) {
+        const double u = CGAL::to_double(q.x()) / dx, v = CGAL::to_double(q.y()) / dy;
+        on_lines += u == std::floor(u) || v == std::floor(v);
+      }
+      const auto ours = phasemesh::category_areas(p.data(), p.size(), runs, gt);
+      std::vector<Point_nt<NT>> corners;
+      for (const Point& q : p)
+        corners.push_back({NT(phasemesh::internal::exact_value(q.x())), NT(phasemesh::internal::exact_value(q.y()))});
+      const auto reference = brute_force_category_areas<NT>(corners, runs);
+      NT sum(0);
+      bool same = true;
+      for (const auto& [c, a] : reference) {
+        const NT mine = phasemesh::internal::exact_value(ours.area_of(c));
+        if constexpr (is_exact<TestType>()) same = same && mine == a;
+        else same = same && std::abs(mine - a) <= 1e-12 * (std::max)(1.0, double(a));
+      }
+      for (const auto& [c, a] : ours.areas) {
+        same = same && reference.count(c) == 1;
+        sum += phasemesh::internal::exact_value(a);
+      }
+      const NT element_area = shoelace(corners);
+      if constexpr (is_exact<TestType>()) same = same && sum == element_area;
+      else same = same && std::abs(sum - element_area) <= 1e-12 * (std::max)(1.0, double(element_area));
+      if (!same) {
+        std::ostringstream s;
+        for (const Point& q : p) s << " (" << q << ")";
+        FAIL_CHECK("areas differ for the element" << s.str() << " on image " << image_number);
+      }
+    }
+  }
+  CHECK(tested == 10000);
+  CHECK(on_lines > 5000); // the lattice puts many corners on pixel lines
+}
+
+TEMPLATE_TEST_CASE("Category_runs from the archetype equals Category_runs from a Label_image",
+                   "[areas][archetype]", PHASEMESH_TEST_KERNELS) {
+  using Point = typename TestType::Point_2;
+  Label_image image = small_labels(20, 20);
+  const Image_sampling_archetype archetype(image);
+  const Category_runs a(archetype), b(image);
+  REQUIRE(a.number_of_runs() == b.number_of_runs());
+  for (std::size_t j = 0; j < 150; j += 7)
+    for (std::size_t i = 0; i < 150; i += 3) CHECK(a.category(i, j) == image.category(i, j));
+  const Point p[3] = {Point(1, 1), Point(19, 2), Point(7, 18)};
+  const auto x = phasemesh::category_areas(p, 3, a, TestType()), y = phasemesh::category_areas(p, 3, b, TestType());
+  CHECK(x.areas == y.areas);
+  CHECK_THROWS_AS(phasemesh::category_areas(p, 2, a, TestType()), phasemesh::Invalid_parameter);
+  const Point reversed[3] = {p[0], p[2], p[1]};
+  CHECK_THROWS_AS(phasemesh::category_areas(reversed, 3, a, TestType()), phasemesh::Invalid_parameter);
+  CHECK(phasemesh::homogeneity(reversed, 3, a, TestType()).category == -1);
+}
+
+TEMPLATE_TEST_CASE("shape and effective energies follow OOF2", "[energy]", PHASEMESH_TEST_KERNELS) {
+  using Point = typename TestType::Point_2;
+  const TestType gt;
+  const Point equilateral[3] = {Point(0, 0), Point(2, 0), Point(1, std::sqrt(3.0))};
+  const Point right[3] = {Point(0, 0), Point(1, 0), Point(0, 1)};
+  const Point square[4] = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)};
+  const Point rectangle[4] = {Point(0, 0), Point(2, 0), Point(2, 1), Point(0, 1)};
+  const Point kite[4] = {Point(0, 0), Point(2, 0), Point(3, 3), Point(0, 2)};
+  CHECK(std::abs(phasemesh::shape_energy(equilateral, 3, gt)) < 1e-12);
+  CHECK(std::abs(phasemesh::shape_energy(right, 3, gt) - (1 - std::sqrt(3.0) / 2)) < 1e-15);
+  CHECK(phasemesh::shape_energy(square, 4, gt) == 0.0);
+  CHECK(std::abs(phasemesh::shape_energy(rectangle, 4, gt) - 0.2) < 1e-15);
+  // kite: q = 1 at corners 0 and 2 (area 2, |.|^2 4 + 4 ... ), by the formula:
+  auto q = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    const double area = 0.5 * ((bx - ax) * (cy - ay) - (cx - ax) * (by - ay));
+    return 4 * area / ((bx - ax) * (bx - ax) + (by - ay) * (by - ay) + (cx - bx) * (cx - bx) + (cy - by) * (cy - by));
+  };
+  const double qs[4] = {q(0, 2, 0, 0, 2, 0), q(0, 0, 2, 0, 3, 3), q(2, 0, 3, 3, 0, 2), q(3, 3, 0, 2, 0, 0)};
+  const std::size_t m = std::min_element(qs, qs + 4) - qs;
+  CHECK(std::abs(phasemesh::shape_energy(kite, 4, gt) -
+                 (1 - ((1 - 1e-5) * qs[m] + 1e-5 * qs[(m + 2) % 4]))) < 1e-12);
+
+  Label_image image(4, 4);
+  image.set_physical_size(1, 1);
+  const Category_runs runs(image);
+  const phasemesh::Element_view<TestType> with_image(right, 3, &runs, gt);
+  const phasemesh::Element_view<TestType> without_image(right, 3, nullptr, gt);
+  CHECK(phasemesh::Effective_energy(0.0)(without_image) == phasemesh::Shape_energy()(without_image));
+  CHECK_THROWS_AS(phasemesh::Effective_energy(0.5)(without_image), phasemesh::Invalid_parameter);
+  CHECK(phasemesh::Homogeneity_energy()(with_image) == 0.0);
+  CHECK(std::abs(phasemesh::Effective_energy(0.25)(with_image) - 0.75 * (1 - std::sqrt(3.0) / 2)) < 1e-15);
+  CHECK(phasemesh::Effective_energy(1.0)(with_image) == 0.0);
+  CHECK(phasemesh::Effective_energy().alpha() == 0.3);
+  for (double bad : {-0.1, 1.5, double(NAN)}) CHECK_THROWS_AS(phasemesh::Effective_energy(bad), phasemesh::Invalid_parameter);
+}
