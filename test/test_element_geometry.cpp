@@ -12,6 +12,7 @@
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/skeleton_statistics.h>
+#include <phasemesh/transition_points.h>
 
 #include <catch2/catch.hpp>
 
@@ -315,4 +316,125 @@ TEMPLATE_TEST_CASE("shape and effective energies follow OOF2", "[energy]", PHASE
   CHECK(phasemesh::Effective_energy(1.0)(with_image) == 0.0);
   CHECK(phasemesh::Effective_energy().alpha() == 0.3);
   for (double bad : {-0.1, 1.5, double(NAN)}) CHECK_THROWS_AS(phasemesh::Effective_energy(bad), phasemesh::Invalid_parameter);
+}
+
+namespace {
+
+Label_image image_of(std::size_t nx, std::size_t ny, std::vector<Label_image::Category> bottom_up) {
+  return Label_image(nx, ny, std::move(bottom_up));
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("transition points are exact crossings with pixel edges", "[transition_points]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Point = typename TestType::Point_2;
+  using FT = typename TestType::FT;
+  const TestType gt;
+  {
+    const Category_runs runs(image_of(4, 1, {0, 0, 1, 1}));
+    const auto points = phasemesh::transition_points(Point(0.5, 0.5), Point(3.5, 0.5), runs, 0.0, gt);
+    REQUIRE(points.size() == 1);
+    CHECK(points[0] == Point(2, 0.5));
+    const auto sections = phasemesh::segment_sections(Point(3.5, 0.5), Point(0.5, 0.5), runs, 0.0, gt);
+    REQUIRE(sections.size() == 2);
+    CHECK(sections[0].category == 1);
+    CHECK(sections[0].start == Point(3.5, 0.5));
+    CHECK(sections[1].category == 0);
+    CHECK(sections[1].end == Point(0.5, 0.5));
+    const auto h = phasemesh::segment_homogeneity(Point(0.5, 0.5), Point(3.5, 0.5), runs, gt);
+    CHECK(std::abs(h.homogeneity - 0.5) < 1e-15);
+    CHECK(h.category == 0);
+  }
+  {
+    // A segment through a pixel corner goes straight to the diagonal pixel.
+    Label_image image = image_of(2, 2, {0, 1, 1, 1});
+    image.set_physical_size(3, 5); // non-square pixels 1.5 x 2.5
+    const Category_runs runs(image);
+    const auto points = phasemesh::transition_points(Point(0.375, 0.3125), Point(2.625, 4.6875), runs, 0.0, gt);
+    REQUIRE(points.size() == 1);
+    CHECK(points[0] == Point(1.5, 2.5));
+  }
+  {
+    // A non-representable crossing is exact under Epeck: x = 1 on the line
+    // from (0.1, 0.1) to (1.9, 0.8) crosses at y = 0.1 + 0.7 * 0.9 / 1.8.
+    const Category_runs runs(image_of(2, 1, {0, 1}));
+    const auto points = phasemesh::transition_points(Point(0.1, 0.1), Point(1.9, 0.8), runs, 0.0, gt);
+    REQUIRE(points.size() == 1);
+    const FT expected_y = FT(0.1) + (FT(1) - FT(0.1)) * (FT(0.8) - FT(0.1)) / (FT(1.9) - FT(0.1));
+    if constexpr (is_exact<TestType>()) CHECK(points[0].y() == expected_y);
+    else check_close(points[0].y(), CGAL::to_double(expected_y), 1e-14);
+    CHECK(points[0].x() == FT(1));
+  }
+}
+
+TEMPLATE_TEST_CASE("a segment on a pixel line reads the pixels on its left", "[transition_points]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Point = typename TestType::Point_2;
+  const TestType gt;
+  // Left column: 0 below, 2 above; right column: 1.
+  const Category_runs runs(image_of(2, 2, {0, 1, 2, 1}));
+  const auto up = phasemesh::segment_sections(Point(1, 0), Point(1, 2), runs, 0.0, gt);
+  REQUIRE(up.size() == 2);
+  CHECK(up[0].category == 0);
+  CHECK(up[1].category == 2);
+  CHECK(up[0].end == Point(1, 1));
+  const auto down = phasemesh::segment_sections(Point(1, 2), Point(1, 0), runs, 0.0, gt);
+  REQUIRE(down.size() == 1);
+  CHECK(down[0].category == 1);
+  // Horizontal: going +x reads the row above, going -x the row below.
+  const auto right = phasemesh::segment_sections(Point(0, 1), Point(2, 1), runs, 0.0, gt);
+  REQUIRE(right.size() == 2);
+  CHECK(right[0].category == 2);
+  const auto left = phasemesh::segment_sections(Point(2, 1), Point(0, 1), runs, 0.0, gt);
+  REQUIRE(left.size() == 2);
+  CHECK(left[0].category == 1);
+  CHECK(left[1].category == 0);
+}
+
+TEMPLATE_TEST_CASE("short sections and stair steps are merged", "[transition_points]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Point = typename TestType::Point_2;
+  const TestType gt;
+  {
+    const Category_runs runs(image_of(10, 1, {0, 0, 0, 0, 1, 0, 0, 0, 0, 0}));
+    CHECK(phasemesh::transition_points(Point(0.5, 0.5), Point(9.5, 0.5), runs, 0.0, gt).size() == 2);
+    CHECK(phasemesh::transition_points(Point(0.5, 0.5), Point(9.5, 0.5), runs, 0.5, gt).size() == 2);
+    // 1 pixel of category 1 is shorter than 2: it goes to its neighbours.
+    const auto merged = phasemesh::segment_sections(Point(0.5, 0.5), Point(9.5, 0.5), runs, 2.0, gt);
+    REQUIRE(merged.size() == 1);
+    CHECK(merged[0].category == 0);
+  }
+  {
+    // Two short sections of different categories between long ones of a third:
+    // they are shorter than minlength in all, so they are split at their middle.
+    const Category_runs runs(image_of(10, 1, {0, 0, 0, 0, 1, 2, 3, 3, 3, 3}));
+    const auto split = phasemesh::segment_sections(Point(0.5, 0.5), Point(9.5, 0.5), runs, 2.5, gt);
+    REQUIRE(split.size() == 2);
+    CHECK(split[0].end == Point(5, 0.5));
+    CHECK(split[1].category == 3);
+    // Longer than minlength in all: they stay, as one section of the dominant
+    // (here tied, so the lowest) category.
+    const auto kept = phasemesh::segment_sections(Point(0.5, 0.5), Point(9.5, 0.5), runs, 1.5, gt);
+    REQUIRE(kept.size() == 3);
+    CHECK(kept[1].category == 1);
+  }
+  {
+    // A staircase: category 1 above the diagonal (j > i), 0 on and below it.
+    std::vector<Label_image::Category> c(36);
+    for (std::size_t j = 0; j < 6; ++j)
+      for (std::size_t i = 0; i < 6; ++i) c[j * 6 + i] = j > i ? 1 : 0;
+    const Category_runs runs(image_of(6, 6, c));
+    const auto along_up = phasemesh::segment_sections(Point(0, 0.5), Point(5.5, 6), runs, 0.0, gt);
+    REQUIRE(along_up.size() == 1);
+    CHECK(along_up[0].category == 1); // left of an up-right staircase: above it
+    const auto along_down = phasemesh::segment_sections(Point(5.5, 6), Point(0, 0.5), runs, 0.0, gt);
+    REQUIRE(along_down.size() == 1);
+    CHECK(along_down[0].category == 0);
+    // Crossing the staircase is a real transition.
+    const auto across = phasemesh::segment_sections(Point(0.5, 5.5), Point(5.5, 0.5), runs, 0.0, gt);
+    CHECK(across.size() == 2);
+  }
+  CHECK_THROWS_AS(phasemesh::transition_points(Point(0, 0), Point(1, 1), Category_runs(Label_image(2, 2)), -1.0, gt),
+                  phasemesh::Invalid_parameter);
 }

@@ -12,7 +12,7 @@
 //  (b) the pieces of vertical pixel lines inside P that separate category c
 //      from another one (horizontal pixel lines have dv = 0 and add nothing).
 // For (a) every edge of P is walked through the pixels it crosses (exact
-// crossings with pixel lines); a piece from (u0, v0) to (u1, v1) in pixel
+// crossings with pixel lines, phasemesh/internal/segment_walk.h); a piece from (u0, v0) to (u1, v1) in pixel
 // (i, j) adds (u0 + u1) / 2 * (v1 - v0) to the category of (i, j). A piece
 // lying on a vertical pixel line belongs to the pixel on the polygon's side:
 // the column to the left when going up, to the right when going down.
@@ -30,6 +30,8 @@
 
 #include <phasemesh/assertions.h>
 #include <phasemesh/category_runs.h>
+#include <phasemesh/internal/pixel_geometry_types.h>
+#include <phasemesh/internal/segment_walk.h>
 
 #include <CGAL/number_utils.h>
 
@@ -42,27 +44,6 @@
 
 namespace phasemesh {
 namespace internal {
-
-/// floor(x) for any exact or floating number type.
-template <class NT>
-long floor_to_long(const NT& x) {
-  long f = static_cast<long>(std::floor(CGAL::to_double(x)));
-  while (NT(f) > x) --f;
-  while (NT(f + 1) <= x) ++f;
-  return f;
-}
-
-/// ceil(x) for any exact or floating number type.
-template <class NT>
-long ceil_to_long(const NT& x) {
-  const long f = floor_to_long(x);
-  return NT(f) == x ? f : f + 1;
-}
-
-template <class NT>
-struct Pixel_point {
-  NT u, v;
-};
 
 /// Per-category sums, kept as a small vector sorted by category.
 template <class NT>
@@ -159,64 +140,10 @@ private:
 
   // (a): the contour integral of u dv along one edge, split at pixel lines.
   void boundary_edge(const Pixel_point<NT>& a, const Pixel_point<NT>& b) {
-    const NT du = b.u - a.u, dv = b.v - a.v;
-    const NT zero(0);
-    if (dv == zero) return;
-    const long au = floor_to_long(a.u);
-    if (du == zero && NT(au) == a.u) { // on a vertical pixel line
-      const long column = dv > zero ? au - 1 : au;
-      const NT& lo = dv > zero ? a.v : b.v;
-      const NT& hi = dv > zero ? b.v : a.v;
-      const long j_end = ceil_to_long(hi);
-      for (long j = floor_to_long(lo); j < j_end; ++j) {
-        const NT length = (std::min)(hi, NT(j + 1)) - (std::max)(lo, NT(j));
-        sums_.add(category(column, j), a.u * (dv > zero ? length : -length));
-      }
-      return;
-    }
-    long i = au;
-    if (du < zero && NT(au) == a.u) --i;
-    long j = floor_to_long(a.v);
-    if (dv < zero && NT(j) == a.v) --j;
-    const NT adu = du < zero ? -du : du, adv = dv < zero ? -dv : dv;
-    Pixel_point<NT> c = a;
-    // Each step crosses one pixel line (or two at a corner): a cap for safety
-    // against inconsistent floating-point input.
-    const long cap = long(std::ceil(CGAL::to_double(adu) + CGAL::to_double(adv))) + 4;
-    for (long step = 0; step < cap; ++step) {
-      // Distances, along u and v, to the next pixel lines in the direction of travel.
-      const bool has_u = du != zero;
-      const long L = du > zero ? i + 1 : i;
-      const long M = dv > zero ? j + 1 : j;
-      const NT nu = has_u ? (du > zero ? NT(L) - a.u : a.u - NT(L)) : NT(0);
-      const NT nv = dv > zero ? NT(M) - a.v : a.v - NT(M);
-      // The segment ends before (or on) the next line along u, along v?
-      const bool u_done = !has_u || nu >= adu;
-      const bool v_done = nv >= adv;
-      // Otherwise the parameters tu = nu / adu and tv = nv / adv decide which
-      // line comes first; they are compared by cross-multiplying.
-      const NT su = nu * adv, sv = nv * adu;
-      const bool end_first = u_done && v_done;
-      Pixel_point<NT> e;
-      bool cross_u = false, cross_v = false;
-      if (end_first) {
-        e = b;
-      } else if (!u_done && (v_done || su < sv)) {
-        e = {NT(L), a.v + (NT(L) - a.u) * dv / du};
-        cross_u = true;
-      } else if (!u_done && su == sv) {
-        e = {NT(L), NT(M)};
-        cross_u = cross_v = true;
-      } else {
-        e = {a.u + (NT(M) - a.v) * du / dv, NT(M)};
-        cross_v = true;
-      }
-      sums_.add(category(i, j), (c.u + e.u) * (e.v - c.v) / NT(2));
-      if (end_first) return;
-      if (cross_u) i += du > zero ? 1 : -1;
-      if (cross_v) j += dv > zero ? 1 : -1;
-      c = e;
-    }
+    if (a.v == b.v) return; // dv = 0
+    walk_segment(a, b, [this](long i, long j, const Pixel_point<NT>& from, const Pixel_point<NT>& to) {
+      sums_.add(category(i, j), (from.u + to.u) * (to.v - from.v) / NT(2));
+    });
   }
 
   void line_term(long L, long j, const NT& length) {
