@@ -20,12 +20,44 @@ import json, sys
 s = json.loads(sys.argv[1])
 assert s["nodes"] == 81 and s["elements"] == 64 and s["quads"] == 64 and s["triangles"] == 0, s
 assert s["illegal"] == 0 and s["seconds"] >= 0, s
+assert abs(s["homogeneity_index"] - 0.8171805556) < 1e-9 and s["below_0.9"] == 28, s
+assert s["mean_shape_energy"] == 0 and s["min_angle_deg"] == 90 and s["max_angle_deg"] == 90, s
+keys = ["nodes", "elements", "triangles", "quads", "illegal", "homogeneity_index", "mean_shape_energy",
+        "max_shape_energy", "min_angle_deg", "max_angle_deg", "below_0.9", "seconds"]
+assert list(s) == keys, list(s)
 PY
 then ok; else bad "grid summary: $out"; fi
 if "$python" "$testdir/check_mesh_files.py" "$work/g.vtu" 81 quad=64 && \
    "$python" -c "import json,sys; j=json.load(open(sys.argv[1])); assert len(j['nodes'])==81 and j['microstructure']['size']==[20.0,20.0]" "$work/g.json" && \
    "$python" -c "import sys,xml.dom.minidom as m; m.parse(sys.argv[1])" "$work/g.svg"; then ok; else bad "output files"; fi
 if [ "$(ls -A "$work" | grep -c tmp)" -eq 0 ]; then ok; else bad "temporary files left"; fi
+if "$python" - "$work/g.vtu" <<'PY'
+import sys, meshio
+m = meshio.read(sys.argv[1])
+h = m.cell_data["homogeneity"][0]
+assert len(h) == 64 and abs(sum(h) / 64 - 0.8171805556) < 1e-9, sum(h)
+assert set(m.cell_data) >= {"category", "homogeneity", "shape_energy"}, m.cell_data.keys()
+PY
+then ok; else bad "vtu cell data"; fi
+
+# stats: OOF2's modbase against the derived per-element table
+ref="$testdir/data/oof2-reference"
+out=$("$tool" stats --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modbase.json" --csv "$work/modbase.csv")
+if "$python" - "$out" "$work/modbase.csv" "$ref/derived/modbase_elements.csv" <<'PY'
+import csv, json, sys
+s = json.loads(sys.argv[1])
+assert s["elements"] == 64 and abs(s["homogeneity_index"] - 0.8171805556) < 1e-9 and s["below_0.9"] == 28, s
+ours = list(csv.DictReader(open(sys.argv[2])))
+theirs = list(csv.DictReader(open(sys.argv[3])))
+assert list(ours[0]) == ["element", "area", "illegal", "homogeneity", "dominant_category", "shape_energy"]
+assert len(ours) == len(theirs) == 64
+for a, b in zip(ours, theirs):
+    assert abs(float(a["homogeneity"]) - float(b["homogeneity"])) < 1e-9, (a, b)
+    assert a["dominant_category"] == b["dominant_category"] and abs(float(a["area"]) - float(b["area"])) < 1e-9
+PY
+then ok; else bad "stats on modbase: $out"; fi
+out=$("$tool" stats --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/autoskel.json")
+if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['elements']==329 and s['triangles']==237 and abs(s['homogeneity_index']-0.98165)<5e-6 and s['below_0.9']==25, s" "$out"; then ok; else bad "stats on autoskel: $out"; fi
 
 out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
 if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
@@ -85,6 +117,13 @@ refuse "labels and threshold" grid "$data/K1_small.pgm" --labels --threshold-gre
 refuse "unknown option" grid "$data/small.ppm" --nx 2 --ny 2 --frobnicate -o "$o"
 refuse "unknown subcommand" frobnicate -o "$o"
 refuse "no subcommand"
+refuse "stats: image of another size" stats --image "$data/small.ppm" --skeleton "$ref/skeletons/illegal_skeleton.json" --csv "$work/out/s.csv"
+refuse "stats: missing skeleton" stats --image "$data/small.ppm" --skeleton "$work/none.json" --csv "$work/out/s.csv"
+refuse "stats: skeleton is not JSON" stats --image "$data/small.ppm" --skeleton "$data/small.ppm" --csv "$work/out/s.csv"
+refuse "stats: csv extension" stats --image "$data/small.ppm" --skeleton "$ref/skeletons/modbase.json" --csv "$work/out/s.txt"
+refuse "stats: --size is the file's" stats --image "$data/small.ppm" --size 3 3 --skeleton "$ref/skeletons/modbase.json"
+refuse "stats: no skeleton" stats --image "$data/small.ppm"
+refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -464,6 +464,27 @@ TEMPLATE_TEST_CASE("VTU and SVG output", "[io]", PHASEMESH_TEST_KERNELS) {
   phasemesh::write_vtu(with_categories, mesh);
   CHECK(with_categories.str().find("Name=\"category\"") != std::string::npos);
 
+  // Element fills need the element maps; with them both fills draw every element.
+  phasemesh::Svg_options by_homogeneity;
+  by_homogeneity.fill = phasemesh::Svg_fill::homogeneity;
+  std::ostringstream refused;
+  CHECK_THROWS_AS(phasemesh::write_svg(refused, mesh, image, by_homogeneity), phasemesh::Invalid_parameter);
+  phasemesh::homogeneity_map(mesh);
+  for (const auto fill : {phasemesh::Svg_fill::homogeneity, phasemesh::Svg_fill::categories}) {
+    phasemesh::Svg_options options;
+    options.fill = fill;
+    std::ostringstream filled;
+    phasemesh::write_svg(filled, mesh, image, options);
+    std::size_t paths = 0;
+    for (std::size_t at = filled.str().find("<path fill="); at != std::string::npos;
+         at = filled.str().find("<path fill=", at + 1))
+      ++paths;
+    CHECK(paths == mesh.number_of_faces());
+  }
+  CHECK(phasemesh::internal::homogeneity_colour(1.0) == 0x1a9641);
+  CHECK(phasemesh::internal::homogeneity_colour(0.0) == 0xd7191c);
+  CHECK(phasemesh::internal::homogeneity_colour(0.9) == 0xffffbf);
+
   std::ostringstream svg;
   phasemesh::write_svg(svg, mesh, image);
   const std::string picture = svg.str();

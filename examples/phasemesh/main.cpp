@@ -3,16 +3,22 @@
 //   phasemesh SUBCOMMAND [options]     (phasemesh --help lists them)
 //
 // Conventions every subcommand keeps: -o FILE may repeat and its extension
-// picks the format; on success one JSON object is printed on one line
-// (nodes, elements, triangles, quads, illegal, seconds spent meshing); on bad
-// input the tool exits with status 1 (2 for bad options) and a one-line reason
-// on stderr, and writes no file.
+// picks the format; on success one JSON object is printed on one line (nodes,
+// elements, triangles, quads, illegal, homogeneity_index, mean_shape_energy,
+// max_shape_energy, min_angle_deg, max_angle_deg, below_0.9, and seconds spent
+// meshing); on bad input the tool exits with status 1 (2 for bad options) and
+// a one-line reason on stderr, and writes no file.
 #include "tool.h"
 
 #include <phasemesh/grid_skeleton.h>
 #include <phasemesh/version.h>
 
+#include <phasemesh/io/skeleton_json.h>
+
 #include <chrono>
+#include <iomanip>
+#include <limits>
+#include <sstream>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -31,6 +37,7 @@ int fail(const std::string& reason, int status) {
 struct Grid_command {
   Image_options image;
   Outputs outputs{{"json", "vtu", "svg"}};
+  Picture_options picture;
   std::size_t nx = 0, ny = 0;
   std::string triangles;
 
@@ -43,10 +50,12 @@ struct Grid_command {
                   "triangles instead of quads, cut by this arrangement: conservative, liberal, "
                   "moderate, middling or anarchic");
     outputs.add_to(*c);
+    picture.add_to(*c);
     c->callback([this] { run(); });
   }
 
   void run() {
+    const phasemesh::Svg_options svg = picture.svg();
     static const std::map<std::string, phasemesh::Arrangement> arrangements{
         {"conservative", phasemesh::Arrangement::conservative},
         {"liberal", phasemesh::Arrangement::liberal},
@@ -63,21 +72,68 @@ struct Grid_command {
             "': use conservative, liberal, moderate, middling or anarchic");
       arrangement = found->second;
     }
-    const phasemesh::Label_image picture = image.read();
+    const phasemesh::Label_image labels = image.read();
     const auto start = std::chrono::steady_clock::now();
     Mesh mesh;
     namespace np = phasemesh::parameters;
-    phasemesh::make_grid_skeleton(mesh, phasemesh::domain_of(picture), nx, ny,
+    phasemesh::make_grid_skeleton(mesh, phasemesh::domain_of(labels), nx, ny,
                                   np::element_shape(triangles.empty()
                                                         ? phasemesh::Element_shape::quadrilateral
                                                         : phasemesh::Element_shape::triangle)
                                       .arrangement(arrangement));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto measures = measure(mesh, phasemesh::Category_runs(labels));
     outputs.write([&](const std::string& extension, std::ostream& out) {
-      write_mesh(extension, out, mesh, picture);
+      write_mesh(extension, out, mesh, labels, svg);
     });
-    std::cout << summary(mesh, seconds).dump() << std::endl;
+    std::cout << summary(mesh, measures, phasemesh::domain_of(labels), seconds).dump() << std::endl;
+  }
+};
+
+struct Stats_command {
+  Image_options image;
+  std::string skeleton;
+  std::string csv;
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("stats", "statistics of a skeleton over its image");
+    image.add_to(*c, false, false);
+    c->add_option("--skeleton", skeleton, "skeleton (.json); it gives the physical size")->required();
+    c->add_option("--csv", csv,
+                  "also write one row per element: element,area,illegal,homogeneity,"
+                  "dominant_category,shape_energy");
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    if (!csv.empty()) Outputs({"csv"}).check_path(csv);
+    Mesh mesh;
+    const phasemesh::Skeleton_file_info info = phasemesh::read_skeleton_json(skeleton, mesh);
+    phasemesh::Label_image labels = image.read();
+    if (labels.width() != info.domain.pixels_x || labels.height() != info.domain.pixels_y)
+      throw phasemesh::Invalid_parameter(
+          "the skeleton was made on a " + std::to_string(info.domain.pixels_x) + " x " +
+          std::to_string(info.domain.pixels_y) + " pixel image, but " + image.path + " has " +
+          std::to_string(labels.width()) + " x " + std::to_string(labels.height()) + " pixels");
+    labels.set_physical_size(info.domain.width, info.domain.height);
+    const auto start = std::chrono::steady_clock::now();
+    const auto measures = phasemesh::measure_elements(mesh, phasemesh::Category_runs(labels));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!csv.empty())
+      phasemesh::internal::write_file_atomically(csv, [&](std::ostream& out) {
+        out << std::setprecision(std::numeric_limits<double>::max_digits10);
+        out << "element,area,illegal,homogeneity,dominant_category,shape_energy\n";
+        for (std::size_t k = 0; k < measures.size(); ++k) {
+          const auto& m = measures[k];
+          out << k << ',' << m.area << ',' << (m.illegal ? 1 : 0) << ',' << m.homogeneity << ','
+              << m.category << ',';
+          if (!m.illegal) out << m.shape_energy;
+          out << '\n';
+        }
+      });
+    std::cout << summary(mesh, measures, info.domain, seconds).dump() << std::endl;
   }
 };
 
@@ -90,6 +146,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", PHASEMESH_VERSION_STRING);
   Grid_command grid;
   grid.add_to(app);
+  Stats_command stats;
+  stats.add_to(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,8 +13,10 @@
 #include <phasemesh/io/svg.h>
 #include <phasemesh/io/vtu.h>
 #include <phasemesh/label_image.h>
+#include <phasemesh/category_runs.h>
 #include <phasemesh/legality.h>
 #include <phasemesh/skeleton.h>
+#include <phasemesh/skeleton_statistics.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CLI/CLI.hpp>
@@ -41,7 +43,7 @@ struct Image_options {
   std::optional<double> threshold_grey;
   std::vector<double> size; // W H, or empty
 
-  void add_to(CLI::App& app, bool positional) {
+  void add_to(CLI::App& app, bool positional, bool with_size = true) {
     if (positional)
       app.add_option("IMAGE", path, "label image (PNG, PGM/PPM/PBM or TIFF)")->required();
     else
@@ -50,8 +52,9 @@ struct Image_options {
                  "the grey value of each pixel is its category (a label image 0..k-1)");
     app.add_option("--threshold-grey", threshold_grey,
                    "two phases: grey values >= G are category 1, the others 0");
-    app.add_option("--size", size, "physical size W H of the image (default: 1 unit per pixel)")
-        ->expected(2);
+    if (with_size)
+      app.add_option("--size", size, "physical size W H of the image (default: 1 unit per pixel)")
+          ->expected(2);
   }
 
   phasemesh::Label_image read() const {
@@ -82,18 +85,24 @@ public:
   void check() const {
     std::set<std::string> seen;
     for (const auto& p : paths_) {
-      if (std::find(allowed_.begin(), allowed_.end(), extension(p)) == allowed_.end())
-        throw phasemesh::Invalid_parameter("output " + p + ": unknown extension; use one of " +
-                                           allowed_list());
+      check_path(p);
       if (!seen.insert(std::filesystem::absolute(p).lexically_normal().string()).second)
         throw phasemesh::Invalid_parameter("output " + p + " is given twice");
-      const auto parent = std::filesystem::absolute(p).parent_path();
-      if (!std::filesystem::is_directory(parent))
-        throw phasemesh::Invalid_parameter("output " + p + ": folder " + parent.string() +
-                                           " does not exist");
-      if (std::filesystem::is_directory(p))
-        throw phasemesh::Invalid_parameter("output " + p + " is a folder");
     }
+  }
+
+  /// Throws Invalid_parameter unless `p` has an allowed extension and lies in
+  /// an existing folder.
+  void check_path(const std::string& p) const {
+    if (std::find(allowed_.begin(), allowed_.end(), extension(p)) == allowed_.end())
+      throw phasemesh::Invalid_parameter("output " + p + ": unknown extension; use one of " +
+                                         allowed_list());
+    const auto parent = std::filesystem::absolute(p).parent_path();
+    if (!std::filesystem::is_directory(parent))
+      throw phasemesh::Invalid_parameter("output " + p + ": folder " + parent.string() +
+                                         " does not exist");
+    if (std::filesystem::is_directory(p))
+      throw phasemesh::Invalid_parameter("output " + p + " is a folder");
   }
 
   /// Writes every output with write(path extension, stream), then renames
@@ -125,28 +134,67 @@ private:
   std::vector<std::string> paths_;
 };
 
+/// The --svg-fill option of subcommands that write pictures.
+struct Picture_options {
+  std::string fill = "pixels";
+
+  void add_to(CLI::App& app) {
+    app.add_option("--svg-fill", fill,
+                   "what an .svg output paints under the edges: pixels (the image), categories "
+                   "(each element in its dominant category's colour) or homogeneity; default pixels");
+  }
+
+  phasemesh::Svg_options svg() const {
+    phasemesh::Svg_options options;
+    if (fill == "pixels") options.fill = phasemesh::Svg_fill::pixels;
+    else if (fill == "categories") options.fill = phasemesh::Svg_fill::categories;
+    else if (fill == "homogeneity") options.fill = phasemesh::Svg_fill::homogeneity;
+    else
+      throw phasemesh::Invalid_parameter("unknown --svg-fill '" + fill +
+                                         "': use pixels, categories or homogeneity");
+    return options;
+  }
+};
+
 /// Writes `mesh` in the format named by `extension`.
 inline void write_mesh(const std::string& extension, std::ostream& out, const Mesh& mesh,
-                       const phasemesh::Label_image& image) {
+                       const phasemesh::Label_image& image, const phasemesh::Svg_options& svg = {}) {
   const phasemesh::Domain domain = phasemesh::domain_of(image);
   if (extension == "json")
     phasemesh::write_skeleton_json(out, mesh, domain);
   else if (extension == "vtu")
     phasemesh::write_vtu(out, mesh);
   else if (extension == "svg")
-    phasemesh::write_svg(out, mesh, image);
+    phasemesh::write_svg(out, mesh, image, svg);
   else
     throw phasemesh::Invalid_parameter("unknown output format ." + extension);
 }
 
+/// Measures every element of `mesh` against `runs`, stores the measures in
+/// its face maps (so that .vtu and .svg outputs carry them) and returns them.
+inline std::vector<phasemesh::Element_measure> measure(Mesh& mesh, const phasemesh::Category_runs& runs) {
+  std::vector<phasemesh::Element_measure> measures = phasemesh::measure_elements(mesh, runs);
+  phasemesh::assign_element_measures(mesh, measures);
+  return measures;
+}
+
 /// The one-line JSON summary of a skeleton.
-inline nlohmann::ordered_json summary(const Mesh& mesh, double seconds) {
+inline nlohmann::ordered_json summary(const Mesh& mesh,
+                                      const std::vector<phasemesh::Element_measure>& measures,
+                                      const phasemesh::Domain& domain, double seconds) {
+  const phasemesh::Skeleton_statistics s = phasemesh::statistics_of(mesh, measures, domain);
   nlohmann::ordered_json j;
-  j["nodes"] = mesh.number_of_vertices();
-  j["elements"] = mesh.number_of_faces();
-  j["triangles"] = phasemesh::number_of_faces_of_degree(mesh, 3);
-  j["quads"] = phasemesh::number_of_faces_of_degree(mesh, 4);
-  j["illegal"] = phasemesh::number_of_illegal_elements(mesh);
+  j["nodes"] = s.nodes;
+  j["elements"] = s.elements;
+  j["triangles"] = s.triangles;
+  j["quads"] = s.quads;
+  j["illegal"] = s.illegal;
+  j["homogeneity_index"] = s.homogeneity_index;
+  j["mean_shape_energy"] = s.mean_shape_energy;
+  j["max_shape_energy"] = s.max_shape_energy;
+  j["min_angle_deg"] = s.min_angle_deg; // null when there is no legal element
+  j["max_angle_deg"] = s.max_angle_deg;
+  j["below_0.9"] = s.below_0_9;
   j["seconds"] = seconds;
   return j;
 }

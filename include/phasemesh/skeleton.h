@@ -9,6 +9,7 @@
 // | v:mobility     | vertex | Mobility       | which coordinates may move (boundary)     |
 // | f:category     | face   | int            | dominant category, -1 if unknown/illegal  |
 // | f:homogeneity  | face   | double         | homogeneity H in [0, 1]                   |
+// | f:shape_energy | face   | double         | shape energy (NaN if illegal)             |
 //
 // Mobility follows OOF2 (reference/oof2-method.md section 1.2): it is decided
 // from exact coordinates when a node is made, x is fixed iff x == 0 or x == W,
@@ -24,6 +25,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 namespace phasemesh {
@@ -80,6 +82,14 @@ typename Mesh::template Property_map<typename Mesh::Face_index, double>
 homogeneity_map(Mesh& mesh) {
   return internal::get_or_create_property_map<typename Mesh::Face_index, double>(
       mesh, "f:homogeneity", 0.0);
+}
+
+/// The map f:shape_energy of `mesh` (created, all NaN, if absent).
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Face_index, double>
+shape_energy_map(Mesh& mesh) {
+  return internal::get_or_create_property_map<typename Mesh::Face_index, double>(
+      mesh, "f:shape_energy", std::numeric_limits<double>::quiet_NaN());
 }
 
 /// Sets v:mobility of every node of `mesh` from its position in `domain`.

@@ -106,6 +106,23 @@ std::vector<Element_measure> measure_elements(const Mesh& mesh, const Category_r
   return measures;
 }
 
+/// Writes the measures (in mesh order, as measure_elements gives them) into
+/// the maps f:homogeneity, f:category and f:shape_energy of `mesh`.
+template <class Mesh>
+void assign_element_measures(Mesh& mesh, const std::vector<Element_measure>& measures) {
+  PHASEMESH_precondition(measures.size() == mesh.number_of_faces());
+  auto homogeneity = homogeneity_map(mesh);
+  auto category = category_map(mesh);
+  auto shape = shape_energy_map(mesh);
+  std::size_t k = 0;
+  for (auto f : mesh.faces()) {
+    put(homogeneity, f, measures[k].homogeneity);
+    put(category, f, measures[k].category);
+    put(shape, f, measures[k].shape_energy);
+    ++k;
+  }
+}
+
 /// The statistics of a skeleton over `domain` from its element measures.
 template <class Mesh>
 Skeleton_statistics statistics_of(const Mesh& mesh, const std::vector<Element_measure>& measures,

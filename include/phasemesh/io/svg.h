@@ -1,9 +1,17 @@
 // phasemesh/io/svg.h -- an SVG picture of a skeleton over its image.
 //
-// write_svg(out, mesh, image, options) draws the pixels of `image` (any model
-// of ImageSamplingTraits), one rectangle per run of equal pixels in a row,
-// coloured by category, then every element edge as a line and every pinned
-// node as a dot. The picture is options.width_px wide and keeps the domain's
+// write_svg(out, mesh, image, options) draws, by options.fill,
+// - Svg_fill::pixels (default): the pixels of `image` (any model of
+//   ImageSamplingTraits), one rectangle per run of equal pixels in a row,
+//   coloured by category;
+// - Svg_fill::categories: every element filled with the colour of its
+//   dominant category (f:category; grey for -1, illegal);
+// - Svg_fill::homogeneity: every element filled by its homogeneity
+//   (f:homogeneity) on a ramp from red (0) over orange (0.6) and pale yellow
+//   (0.9) to green (1);
+// then every element edge as a line and every pinned node as a dot. The
+// element fills need the maps that compute_homogeneity or
+// assign_element_measures write; without them Invalid_parameter is thrown. The picture is options.width_px wide and keeps the domain's
 // aspect ratio; y points up as in the domain. Category colours: the image's
 // own (Label_image::category_colours(), the colours of the file it was read
 // from) when it has them and options.use_image_colours is set, otherwise a
@@ -31,8 +39,12 @@
 
 namespace phasemesh {
 
+/// What write_svg paints under the element edges.
+enum class Svg_fill { pixels, categories, homogeneity };
+
 /// Options of write_svg.
 struct Svg_options {
+  Svg_fill fill = Svg_fill::pixels; ///< pixels, or elements by category or homogeneity
   double width_px = 800;         ///< width of the picture in SVG pixels
   bool use_image_colours = true; ///< colour categories as in the image file
   double line_width_px = 1.0;    ///< width of the element edges
@@ -73,6 +85,23 @@ std::vector<std::uint32_t> category_colours(const Image& image, bool use_image_c
   return colours;
 }
 
+/// The homogeneity ramp of pictures: red, orange, pale yellow, green.
+inline std::uint32_t homogeneity_colour(double h) {
+  static const double stops[4] = {0.0, 0.6, 0.9, 1.0};
+  static const std::uint32_t colours[4] = {0xd7191c, 0xfdae61, 0xffffbf, 0x1a9641};
+  if (!(h > 0)) return colours[0];
+  if (h >= 1) return colours[3];
+  std::size_t k = 0;
+  while (h > stops[k + 1]) ++k;
+  const double t = (h - stops[k]) / (stops[k + 1] - stops[k]);
+  std::uint32_t rgb = 0;
+  for (int shift = 16; shift >= 0; shift -= 8) {
+    const double a = double((colours[k] >> shift) & 0xff), b = double((colours[k + 1] >> shift) & 0xff);
+    rgb |= std::uint32_t(a + t * (b - a) + 0.5) << shift;
+  }
+  return rgb;
+}
+
 struct Svg_frame {
   double scale_x, scale_y, height_px;
   double x(double v) const { return v * scale_x; }
@@ -90,6 +119,37 @@ inline Svg_frame svg_begin(std::ostream& out, const Domain& domain, const Svg_op
       << "\" height=\"" << frame.height_px << "\" viewBox=\"0 0 " << options.width_px << ' '
       << frame.height_px << "\">\n";
   return frame;
+}
+
+template <class Mesh>
+void svg_element_fills(std::ostream& out, const Mesh& mesh, const Svg_frame& frame,
+                       const Svg_options& options, const std::vector<std::uint32_t>& colours) {
+  using Face = typename Mesh::Face_index;
+  const auto category = internal::find_property_map<Face, int>(mesh, "f:category");
+  const auto homogeneity = internal::find_property_map<Face, double>(mesh, "f:homogeneity");
+  if (options.fill == Svg_fill::categories && !category)
+    throw Invalid_parameter("an SVG filled by category needs the element categories (f:category)");
+  if (options.fill == Svg_fill::homogeneity && !homogeneity)
+    throw Invalid_parameter("an SVG filled by homogeneity needs the element homogeneities (f:homogeneity)");
+  out << "<g stroke=\"none\">\n";
+  for (Face f : mesh.faces()) {
+    std::uint32_t rgb = 0x808080;
+    if (options.fill == Svg_fill::homogeneity) {
+      rgb = homogeneity_colour(get(*homogeneity, f));
+    } else {
+      const int c = get(*category, f);
+      if (c >= 0) rgb = std::size_t(c) < colours.size() ? colours[std::size_t(c)] : palette_colour(std::size_t(c));
+    }
+    out << "<path fill=\"" << svg_colour(rgb) << "\" d=\"";
+    char command = 'M';
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      const auto& p = mesh.point(v);
+      out << command << frame.x(CGAL::to_double(p.x())) << ' ' << frame.y(CGAL::to_double(p.y()));
+      command = 'L';
+    }
+    out << "Z\"/>\n";
+  }
+  out << "</g>\n";
 }
 
 template <class Mesh>
@@ -130,20 +190,24 @@ void write_svg(std::ostream& out, const Mesh& mesh, const ImageSamplingTraits& i
   const internal::Svg_frame frame = internal::svg_begin(out, domain, options);
   const double px = domain.pixel_width() * frame.scale_x;
   const double py = domain.pixel_height() * frame.scale_y;
-  out << "<g shape-rendering=\"crispEdges\">\n";
-  for (std::size_t j = 0; j < domain.pixels_y; ++j) {
-    std::size_t i = 0;
-    while (i < domain.pixels_x) {
-      const auto c = image.category(i, j);
-      std::size_t end = i + 1;
-      while (end < domain.pixels_x && image.category(end, j) == c) ++end;
-      out << "<rect x=\"" << double(i) * px << "\" y=\"" << frame.height_px - double(j + 1) * py
-          << "\" width=\"" << double(end - i) * px << "\" height=\"" << py << "\" fill=\""
-          << internal::svg_colour(colours[std::size_t(c)]) << "\"/>\n";
-      i = end;
+  if (options.fill != Svg_fill::pixels) {
+    internal::svg_element_fills(out, mesh, frame, options, colours);
+  } else {
+    out << "<g shape-rendering=\"crispEdges\">\n";
+    for (std::size_t j = 0; j < domain.pixels_y; ++j) {
+      std::size_t i = 0;
+      while (i < domain.pixels_x) {
+        const auto c = image.category(i, j);
+        std::size_t end = i + 1;
+        while (end < domain.pixels_x && image.category(end, j) == c) ++end;
+        out << "<rect x=\"" << double(i) * px << "\" y=\"" << frame.height_px - double(j + 1) * py
+            << "\" width=\"" << double(end - i) * px << "\" height=\"" << py << "\" fill=\""
+            << internal::svg_colour(colours[std::size_t(c)]) << "\"/>\n";
+        i = end;
+      }
     }
+    out << "</g>\n";
   }
-  out << "</g>\n";
   internal::svg_mesh(out, mesh, frame, options);
   out << "</svg>\n";
   out.precision(old_precision);

@@ -4,7 +4,9 @@
 // Points are (x, y, 0) with 17 significant digits; cells are VTK_TRIANGLE (5)
 // and VTK_QUAD (9) in the mesh's order, nodes counter-clockwise. Point data:
 // "pinned" (0/1) when v:pinned exists. Cell data: "category" (Int32) when
-// f:category exists and "homogeneity" (Float64) when f:homogeneity exists.
+// f:category exists, "homogeneity" and "shape_energy" (Float64) when
+// f:homogeneity and f:shape_energy exist (phasemesh/skeleton_statistics.h,
+// assign_element_measures, fills all three).
 // The path overload writes atomically (a temporary file renamed when complete).
 // Throws Invalid_skeleton if a face is neither a triangle nor a quad.
 #ifndef PHASEMESH_IO_VTU_H
@@ -17,6 +19,7 @@
 
 #include <CGAL/number_utils.h>
 
+#include <cmath>
 #include <cstddef>
 #include <ios>
 #include <ostream>
@@ -50,7 +53,8 @@ void write_vtu(std::ostream& out, const Mesh& mesh) {
   }
   const auto category = internal::find_property_map<Face, int>(mesh, "f:category");
   const auto homogeneity = internal::find_property_map<Face, double>(mesh, "f:homogeneity");
-  if (category || homogeneity) {
+  const auto shape = internal::find_property_map<Face, double>(mesh, "f:shape_energy");
+  if (category || homogeneity || shape) {
     out << "<CellData>\n";
     if (category) {
       out << "<DataArray type=\"Int32\" Name=\"category\" format=\"ascii\">\n";
@@ -60,6 +64,16 @@ void write_vtu(std::ostream& out, const Mesh& mesh) {
     if (homogeneity) {
       out << "<DataArray type=\"Float64\" Name=\"homogeneity\" format=\"ascii\">\n";
       for (Face f : mesh.faces()) out << get(*homogeneity, f) << '\n';
+      out << "</DataArray>\n";
+    }
+    if (shape) {
+      // NaN (illegal elements) is written as the string VTK readers accept.
+      out << "<DataArray type=\"Float64\" Name=\"shape_energy\" format=\"ascii\">\n";
+      for (Face f : mesh.faces()) {
+        const double e = get(*shape, f);
+        if (std::isnan(e)) out << "nan\n";
+        else out << e << '\n';
+      }
       out << "</DataArray>\n";
     }
     out << "</CellData>\n";
