@@ -1,0 +1,8 @@
+# Benchmarks (Google Benchmark). Built with -DPHASEMESH_BUILD_BENCHMARKS=ON;
+# scripts/benchmark builds and runs them and prints the tables.
+find_package(benchmark REQUIRED)
+
+add_executable(bench_category_areas bench_category_areas.cpp)
+target_link_libraries(bench_category_areas PRIVATE phasemesh::io benchmark::benchmark)
+target_include_directories(bench_category_areas PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_compile_definitions(bench_category_areas PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
