@@ -10,6 +10,9 @@ add_executable(phasemesh_tests
   test_named_parameters.cpp
   test_element_geometry.cpp)
 target_link_libraries(phasemesh_tests PRIVATE phasemesh::io Catch2::Catch2WithMain)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(phasemesh_tests PRIVATE -Wall -Wextra)
+endif()
 target_compile_definitions(phasemesh_tests PRIVATE
   PHASEMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
@@ -30,6 +33,9 @@ foreach(header ${PHASEMESH_HEADERS})
 endforeach()
 add_library(phasemesh_header_checks OBJECT ${PHASEMESH_HEADER_CHECKS})
 target_link_libraries(phasemesh_header_checks PRIVATE phasemesh::io)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(phasemesh_header_checks PRIVATE -Wall -Wextra)
+endif()
 
 if(TARGET phasemesh_tool)
   add_test(NAME command_line_tool

@@ -67,10 +67,10 @@ private:
 /// relative to the pixel (i0, j0).
 template <class NT>
 struct Pixel_polygon {
-  Pixel_point<NT> p[4];
+  Pixel_point<NT> p[4]{};
   std::size_t n = 0;
   long i0 = 0, j0 = 0;
-  NT umin, umax, vmin, vmax;
+  NT umin{0}, umax{0}, vmin{0}, vmax{0};
 
   void bound() {
     umin = umax = p[0].u;
