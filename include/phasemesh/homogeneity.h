@@ -18,6 +18,7 @@
 #include <phasemesh/category_runs.h>
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/legality.h>
+#include <phasemesh/internal/mesh_geometry.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/skeleton.h>
 
@@ -68,13 +69,7 @@ template <class Mesh, class NamedParameters = parameters::Default_named_paramete
 auto element_homogeneity(typename boost::graph_traits<Mesh>::face_descriptor f, const Mesh& mesh,
                          const Category_runs& runs,
                          const NamedParameters& np = parameters::default_values()) {
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
-                                    get_const_property_map(CGAL::vertex_point, mesh));
-  using Point = typename boost::property_traits<decltype(vpm)>::value_type;
-  using Kernel = typename CGAL::Kernel_traits<Point>::Kernel;
-  const auto gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
+  const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
   const auto e = internal::element_points(f, mesh, vpm);
   return homogeneity(e.point.data(), e.size, runs, gt);
 }

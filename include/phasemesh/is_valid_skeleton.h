@@ -24,6 +24,7 @@
 #include <phasemesh/domain.h>
 #include <phasemesh/internal/exact_number.h>
 #include <phasemesh/legality.h>
+#include <phasemesh/internal/mesh_geometry.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/skeleton.h>
 
@@ -49,14 +50,9 @@ struct Skeleton_check {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Skeleton_check check_skeleton(const Mesh& mesh, const Domain& domain,
                               const NamedParameters& np = parameters::default_values()) {
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
-                                    get_const_property_map(CGAL::vertex_point, mesh));
-  using Point = typename boost::property_traits<decltype(vpm)>::value_type;
-  using Kernel = typename CGAL::Kernel_traits<Point>::Kernel;
-  using FT = typename Kernel::FT;
-  const auto gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
+  const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
+  using Point = typename boost::property_traits<std::decay_t<decltype(vpm)>>::value_type;
+  using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
   auto fail = [](auto&&... parts) {
     std::ostringstream s;
     (s << ... << parts);

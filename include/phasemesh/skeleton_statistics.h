@@ -22,6 +22,7 @@
 #include <phasemesh/homogeneity.h>
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/legality.h>
+#include <phasemesh/internal/mesh_geometry.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/skeleton.h>
 
@@ -64,13 +65,7 @@ struct Skeleton_statistics {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 std::vector<Element_measure> measure_elements(const Mesh& mesh, const Category_runs& runs,
                                               const NamedParameters& np = parameters::default_values()) {
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
-                                    get_const_property_map(CGAL::vertex_point, mesh));
-  using Point = typename boost::property_traits<decltype(vpm)>::value_type;
-  using Kernel = typename CGAL::Kernel_traits<Point>::Kernel;
-  const auto gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
+  const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
   auto vector = gt.construct_vector_2_object();
   auto dot = gt.compute_scalar_product_2_object();
   auto squared_length = gt.compute_squared_length_2_object();
