@@ -382,14 +382,57 @@ TEMPLATE_TEST_CASE("a segment on a pixel line reads the pixels on its left", "[t
   const auto down = phasemesh::segment_sections(Point(1, 2), Point(1, 0), runs, 0.0, gt);
   REQUIRE(down.size() == 1);
   CHECK(down[0].category == 1);
-  // Horizontal: going +x reads the row above, going -x the row below.
+  // Horizontal: going +x reads the row above, going -x the row below; but
+  // OOF2's start category (rules 10.4) of a segment heading +x along an
+  // interior pixel line is read from the row below, so the first pixel of
+  // the row above (category 2) never shows.
   const auto right = phasemesh::segment_sections(Point(0, 1), Point(2, 1), runs, 0.0, gt);
   REQUIRE(right.size() == 2);
-  CHECK(right[0].category == 2);
+  CHECK(right[0].category == 0);
+  CHECK(right[0].end == Point(1, 1));
+  CHECK(right[1].category == 1);
   const auto left = phasemesh::segment_sections(Point(2, 1), Point(0, 1), runs, 0.0, gt);
   REQUIRE(left.size() == 2);
   CHECK(left[0].category == 1);
   CHECK(left[1].category == 0);
+}
+
+TEMPLATE_TEST_CASE("OOF2's worked transition-point examples on modbase", "[transition_points][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Point = typename TestType::Point_2;
+  const TestType gt;
+  const Category_runs runs(small_labels(20, 20));
+  // reference/oof2-refinement-rules.md 10.11: directed edge, fractions of its
+  // transition points at minlength 0.1 and 2.0 pixels.
+  struct Example {
+    Point a, b;
+    std::vector<double> at_0_1, at_2_0;
+  };
+  const std::vector<Example> examples{
+      {Point(10, 2.5), Point(10, 5), {0.013333333333, 0.866666666667}, {0.866666666667}},
+      // The table of 10.11 lists 0.08, 0.88 at 2.0 here too, but its 1.5-px
+      // first section is short and joins the next one by 10.7 ("total < m",
+      // result empty); the merged list the same section of 10.11 gives for
+      // segment 13-22 at m = 2.0, [0.133333, 0.88], needs exactly [0.88] here.
+      {Point(10, 5), Point(10, 2.5), {0.08, 0.88}, {0.88}},
+      {Point(10, 5), Point(10, 7.5), {0.133333333333, 0.666666666667}, {0.133333333333, 0.666666666667}},
+      {Point(10, 7.5), Point(10, 5), {0.28, 0.866666666667}, {0.28, 0.866666666667}},
+      {Point(7.5, 2.5), Point(10, 2.5), {0.306666666667, 0.946666666667}, {0.306666666667}},
+      {Point(10, 10), Point(12.5, 10), {0.533333333333}, {0.533333333333}},
+      {Point(12.5, 10), Point(10, 10), {0.466666666667}, {0.466666666667}}};
+  for (const auto& e : examples) {
+    INFO("edge (" << e.a << ") -> (" << e.b << ")");
+    for (const double minlength : {0.1, 2.0}) {
+      INFO("minlength " << minlength);
+      const auto points = phasemesh::transition_points(e.a, e.b, runs, minlength, gt);
+      const auto& expected = minlength == 0.1 ? e.at_0_1 : e.at_2_0;
+      REQUIRE(points.size() == expected.size());
+      const double length = std::sqrt(CGAL::to_double(CGAL::squared_distance(e.a, e.b)));
+      for (std::size_t k = 0; k < points.size(); ++k)
+        CHECK(std::abs(std::sqrt(CGAL::to_double(CGAL::squared_distance(e.a, points[k]))) / length -
+                       expected[k]) < 1e-9);
+    }
+  }
 }
 
 TEMPLATE_TEST_CASE("short sections and stair steps are merged", "[transition_points]",
@@ -425,12 +468,24 @@ TEMPLATE_TEST_CASE("short sections and stair steps are merged", "[transition_poi
     for (std::size_t j = 0; j < 6; ++j)
       for (std::size_t i = 0; i < 6; ++i) c[j * 6 + i] = j > i ? 1 : 0;
     const Category_runs runs(image_of(6, 6, c));
+    // Along the staircase, up and to the right (rules 10.5-10.6, traced by
+    // hand): 11 raw sections alternate 0, 1, ...; the first ten form a
+    // staircase of step category 1 (the side on the segment's left), the last
+    // is left over.
     const auto along_up = phasemesh::segment_sections(Point(0, 0.5), Point(5.5, 6), runs, 0.0, gt);
-    REQUIRE(along_up.size() == 1);
-    CHECK(along_up[0].category == 1); // left of an up-right staircase: above it
+    REQUIRE(along_up.size() == 2);
+    CHECK(along_up[0].category == 1);
+    CHECK(along_up[0].end == Point(5, 5.5));
+    CHECK(along_up[1].category == 0);
+    // Walked down, the first section does not start on a pixel line, so the
+    // staircase starts at the second: sections 0, then 1 over one step, then 0.
     const auto along_down = phasemesh::segment_sections(Point(5.5, 6), Point(0, 0.5), runs, 0.0, gt);
-    REQUIRE(along_down.size() == 1);
+    REQUIRE(along_down.size() == 3);
     CHECK(along_down[0].category == 0);
+    CHECK(along_down[0].end == Point(1, 1.5));
+    CHECK(along_down[1].category == 1);
+    CHECK(along_down[1].end == Point(0.5, 1));
+    CHECK(along_down[2].category == 0);
     // Crossing the staircase is a real transition.
     const auto across = phasemesh::segment_sections(Point(0.5, 5.5), Point(5.5, 0.5), runs, 0.0, gt);
     CHECK(across.size() == 2);
