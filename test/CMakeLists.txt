@@ -8,7 +8,8 @@ add_executable(phasemesh_tests
   test_images.cpp
   test_skeleton.cpp
   test_named_parameters.cpp
-  test_element_geometry.cpp)
+  test_element_geometry.cpp
+  test_refine.cpp)
 target_link_libraries(phasemesh_tests PRIVATE phasemesh::io Catch2::Catch2WithMain)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(phasemesh_tests PRIVATE -Wall -Wextra)

@@ -66,12 +66,12 @@ inline nlohmann::json read_json(const std::string& path) {
 /// rounded to 1e-9.
 using Element_key = std::vector<std::pair<long long, long long>>;
 
-inline Element_key element_key(std::vector<std::pair<double, double>> corners) {
-  auto largest = std::max_element(corners.begin(), corners.end());
-  std::rotate(corners.begin(), largest, corners.end());
+inline Element_key element_key(const std::vector<std::pair<double, double>>& corners) {
+  // Round first, so that coordinates equal to 1e-9 pick the same start.
   Element_key key;
   for (const auto& c : corners)
     key.push_back({std::llround(c.first * 1e9), std::llround(c.second * 1e9)});
+  std::rotate(key.begin(), std::max_element(key.begin(), key.end()), key.end());
   return key;
 }
 

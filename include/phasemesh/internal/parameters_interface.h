@@ -15,3 +15,12 @@ PHASEMESH_add_named_parameter(arrangement_t, arrangement, arrangement)
 // Property maps of the skeleton (phasemesh/skeleton.h)
 PHASEMESH_add_named_parameter(vertex_pinned_t, vertex_pinned, vertex_pinned_map)
 PHASEMESH_add_named_parameter(vertex_mobility_t, vertex_mobility, vertex_mobility_map)
+
+// Refinement (phasemesh/refine.h)
+PHASEMESH_add_named_parameter(refinement_targets_t, refinement_targets, refinement_targets)
+PHASEMESH_add_named_parameter(divider_t, divider, divider)
+PHASEMESH_add_named_parameter(minlength_t, minlength, minlength)
+PHASEMESH_add_named_parameter(rule_set_t, rule_set, rule_set)
+
+// Energies (phasemesh/energy.h)
+PHASEMESH_add_named_parameter(alpha_t, alpha, alpha)

@@ -1,0 +1,540 @@
+// phasemesh/internal/refine/refine_worker.h -- the worker behind refine()
+// (phasemesh/refine.h): marking, signatures, rules. Not documented API.
+#ifndef PHASEMESH_INTERNAL_REFINE_REFINE_WORKER_H
+#define PHASEMESH_INTERNAL_REFINE_REFINE_WORKER_H
+
+#include <phasemesh/category_runs.h>
+#include <phasemesh/energy.h>
+#include <phasemesh/exceptions.h>
+#include <phasemesh/homogeneity.h>
+#include <phasemesh/internal/element_points.h>
+#include <phasemesh/internal/refine/rules.h>
+#include <phasemesh/legality.h>
+#include <phasemesh/skeleton.h>
+#include <phasemesh/transition_points.h>
+
+#include <CGAL/number_utils.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace phasemesh {
+
+/// How refine() divides a marked segment.
+enum class Refinement_divider { bisection, trisection, transition_points };
+
+/// Which rules refine() applies (OOF2's rule sets; Quick is OOF2's default).
+enum class Refinement_rule_set { quick };
+
+/// Which elements or segments refine() marks (OOF2's refinement targets).
+struct Refinement_targets {
+  enum class Kind { heterogeneous_elements, all_elements, selected_elements, badly_shaped_elements,
+                    heterogeneous_segments };
+  Kind kind = Kind::heterogeneous_elements;
+  /// H below which an element (or segment) is a target; for badly shaped
+  /// elements, the aspect ratio above which it is one.
+  double threshold = 0.9;
+  /// Badly shaped elements: consider quads only (OOF2's default).
+  bool only_quads = true;
+  /// Selected elements: face indices.
+  std::vector<std::size_t> selected;
+
+  /// Elements with H < threshold (OOF2's default target, threshold 0.9).
+  static Refinement_targets heterogeneous_elements(double threshold = 0.9) {
+    Refinement_targets t;
+    t.threshold = threshold;
+    return t;
+  }
+  static Refinement_targets all_elements() {
+    Refinement_targets t;
+    t.kind = Kind::all_elements;
+    return t;
+  }
+  static Refinement_targets selected_elements(std::vector<std::size_t> faces) {
+    Refinement_targets t;
+    t.kind = Kind::selected_elements;
+    t.selected = std::move(faces);
+    return t;
+  }
+  /// Elements whose aspect ratio (from the second moments of their nodes)
+  /// exceeds threshold (OOF2: 5.0); their two longest edges are marked
+  /// (for quads only if they are opposite).
+  static Refinement_targets badly_shaped_elements(double threshold = 5.0, bool only_quads = true) {
+    Refinement_targets t;
+    t.kind = Kind::badly_shaped_elements;
+    t.threshold = threshold;
+    t.only_quads = only_quads;
+    return t;
+  }
+  /// Segments whose homogeneity is below threshold (OOF2: 0.9).
+  static Refinement_targets heterogeneous_segments(double threshold = 0.9) {
+    Refinement_targets t;
+    t.kind = Kind::heterogeneous_segments;
+    t.threshold = threshold;
+    return t;
+  }
+};
+
+/// What refine() did.
+struct Refine_report {
+  std::size_t elements_before = 0, elements_after = 0;
+  std::size_t nodes_before = 0, nodes_after = 0;
+  std::size_t segments_marked = 0;  ///< segments with at least one new node
+  std::size_t elements_refined = 0; ///< elements replaced by two or more children
+};
+
+namespace internal {
+
+template <class Mesh, class GeomTraits>
+class Refine_worker {
+  using FT = typename GeomTraits::FT;
+  using Point = typename GeomTraits::Point_2;
+  using Key = std::pair<std::size_t, std::size_t>;
+
+  struct Marks {
+    std::size_t from, to;
+    std::vector<FT> fractions; // measured from `from`
+  };
+
+public:
+  Refine_worker(Mesh& mesh, const Category_runs& runs, const GeomTraits& gt,
+                const Refinement_targets& targets, Refinement_divider divider, double minlength,
+                Refinement_rule_set rules, double alpha)
+    : mesh_(mesh), runs_(runs), gt_(gt), targets_(targets), divider_(divider),
+      minlength_(minlength), alpha_(alpha) {
+    (void)rules;
+    if (!(alpha >= 0 && alpha <= 1)) throw Invalid_parameter("alpha must be in [0, 1]");
+    if (!(minlength >= 0) || !std::isfinite(minlength))
+      throw Invalid_parameter("minlength must be a finite number >= 0 (in pixels)");
+    if (!std::isfinite(targets.threshold) || targets.threshold < 0)
+      throw Invalid_parameter("the target threshold must be a finite number >= 0");
+  }
+
+  Refine_report run() {
+    load();
+    Refine_report report;
+    report.elements_before = elements_.size();
+    report.nodes_before = points_.size();
+    mark();
+    if (divider_ == Refinement_divider::transition_points)
+      for (auto& [key, m] : marks_) reduce(m.fractions);
+    build(report);
+    return report;
+  }
+
+private:
+  // ---- the old skeleton, as node positions and element node lists --------
+  void load() {
+    std::vector<std::size_t> index(mesh_.num_vertices() + mesh_.number_of_removed_vertices());
+    for (auto v : mesh_.vertices()) {
+      index[std::size_t(v)] = points_.size();
+      points_.push_back(mesh_.point(v));
+      old_vertices_.push_back(v);
+    }
+    for (auto f : mesh_.faces()) {
+      std::vector<std::size_t> nodes;
+      for (auto v : CGAL::vertices_around_face(mesh_.halfedge(f), mesh_)) nodes.push_back(index[std::size_t(v)]);
+      if (nodes.size() != 3 && nodes.size() != 4)
+        throw Invalid_skeleton("refine needs triangles and quadrilaterals; element " +
+                               std::to_string(elements_.size()) + " has " +
+                               std::to_string(nodes.size()) + " sides");
+      elements_.push_back(nodes);
+    }
+    homogeneity_.assign(elements_.size(), std::nullopt);
+    for (std::size_t e : targets_.selected)
+      if (e >= elements_.size())
+        throw Invalid_parameter("selected element " + std::to_string(e) + " does not exist (the skeleton has " +
+                                std::to_string(elements_.size()) + ")");
+  }
+
+  const Element_homogeneity<FT>& element_h(std::size_t e) {
+    if (!homogeneity_[e]) {
+      std::vector<Point> p;
+      for (std::size_t n : elements_[e]) p.push_back(points_[n]);
+      homogeneity_[e] = homogeneity(p.data(), p.size(), runs_, gt_);
+    }
+    return *homogeneity_[e];
+  }
+
+  // ---- marking ------------------------------------------------------------
+  static Key key_of(std::size_t a, std::size_t b) { return {(std::min)(a, b), (std::max)(a, b)}; }
+
+  FT pixel_length2(std::size_t a, std::size_t b) const {
+    const Domain& d = runs_.domain();
+    const FT dx = FT(d.width) / FT(double(d.pixels_x)), dy = FT(d.height) / FT(double(d.pixels_y));
+    const FT u = (points_[b].x() - points_[a].x()) / dx, v = (points_[b].y() - points_[a].y()) / dy;
+    return u * u + v * v;
+  }
+
+  static std::vector<FT> reversed(const std::vector<FT>& f) {
+    std::vector<FT> r;
+    for (auto it = f.rbegin(); it != f.rend(); ++it) r.push_back(FT(1) - *it);
+    return r;
+  }
+
+  void mark_edge(std::size_t a, std::size_t b) {
+    const Key key = key_of(a, b);
+    if (divider_ != Refinement_divider::transition_points) {
+      if (marks_.count(key)) return; // a segment is marked once
+      const FT m2 = FT(minlength_) * FT(minlength_);
+      std::vector<FT> f;
+      if (divider_ == Refinement_divider::bisection) {
+        if (pixel_length2(a, b) >= FT(4) * m2) f = {FT(1) / FT(2)};
+      } else if (pixel_length2(a, b) >= FT(9) * m2) {
+        f = {FT(1) / FT(3), FT(2) / FT(3)};
+      }
+      marks_[key] = a < b ? Marks{a, b, f} : Marks{b, a, reversed(f)};
+      return;
+    }
+    // Transition points: fractions of the section ends along a -> b.
+    std::vector<FT> F;
+    const auto sections = segment_sections(points_[a], points_[b], runs_, minlength_, gt_);
+    const auto ab = gt_.construct_vector_2_object()(points_[a], points_[b]);
+    const FT length2 = gt_.compute_squared_length_2_object()(ab);
+    for (std::size_t k = 0; k + 1 < sections.size(); ++k)
+      F.push_back(gt_.compute_scalar_product_2_object()(
+                      gt_.construct_vector_2_object()(points_[a], sections[k].end), ab) /
+                  length2);
+    auto found = marks_.find(key);
+    if (found == marks_.end()) {
+      marks_[key] = a < b ? Marks{a, b, F} : Marks{b, a, reversed(F)};
+      return;
+    }
+    const std::vector<FT> G = found->second.from == a ? found->second.fractions : reversed(found->second.fractions);
+    if (F.empty() && G.empty()) return;
+    const double tolerance = minlength_ / std::sqrt(CGAL::to_double(pixel_length2(a, b)));
+    std::vector<FT> merged;
+    std::size_t i = 0, j = 0;
+    while (i < F.size() && j < G.size()) {
+      if (std::abs(CGAL::to_double(G[j]) - CGAL::to_double(F[i])) <= tolerance) {
+        merged.push_back((F[i] + G[j]) / FT(2));
+        ++i;
+        ++j;
+      } else if (F[i] < G[j]) {
+        merged.push_back(F[i++]);
+      } else {
+        merged.push_back(G[j++]);
+      }
+    }
+    merged.insert(merged.end(), F.begin() + long(i), F.end());
+    merged.insert(merged.end(), G.begin() + long(j), G.end());
+    found->second = Marks{a, b, merged}; // in the second element's direction
+  }
+
+  // The most even pair of marks (rules 10.9).
+  static void reduce(std::vector<FT>& f) {
+    if (f.size() <= 2) return;
+    double best = 10;
+    std::size_t pi = 0, pj = 1;
+    for (std::size_t i = 0; i + 1 < f.size(); ++i)
+      for (std::size_t j = i + 1; j < f.size(); ++j) {
+        const double a = CGAL::to_double(f[i]), b = CGAL::to_double(f[j]);
+        const double d = a * a + (b - a) * (b - a) + (1 - b) * (1 - b);
+        if (d < best) {
+          best = d;
+          pi = i;
+          pj = j;
+        }
+      }
+    f = {f[pi], f[pj]};
+  }
+
+  void mark_element(std::size_t e) {
+    const auto& n = elements_[e];
+    for (std::size_t k = 0; k < n.size(); ++k) mark_edge(n[k], n[(k + 1) % n.size()]);
+  }
+
+  void mark() {
+    using Kind = Refinement_targets::Kind;
+    switch (targets_.kind) {
+    case Kind::heterogeneous_elements:
+      for (std::size_t e = 0; e < elements_.size(); ++e)
+        if (element_h(e).homogeneity < FT(targets_.threshold)) mark_element(e);
+      break;
+    case Kind::all_elements:
+      for (std::size_t e = 0; e < elements_.size(); ++e) mark_element(e);
+      break;
+    case Kind::selected_elements: {
+      std::vector<bool> chosen(elements_.size(), false);
+      for (std::size_t e : targets_.selected) chosen[e] = true;
+      for (std::size_t e = 0; e < elements_.size(); ++e)
+        if (chosen[e]) mark_element(e);
+      break;
+    }
+    case Kind::badly_shaped_elements:
+      for (std::size_t e = 0; e < elements_.size(); ++e) mark_badly_shaped(e);
+      break;
+    case Kind::heterogeneous_segments:
+      for (std::size_t e = 0; e < elements_.size(); ++e) {
+        const auto& n = elements_[e];
+        for (std::size_t k = 0; k < n.size(); ++k) {
+          const std::size_t a = n[k], b = n[(k + 1) % n.size()];
+          if (marks_.count(key_of(a, b)) || examined_.count(key_of(a, b))) continue;
+          examined_[key_of(a, b)] = true;
+          if (segment_homogeneity(points_[a], points_[b], runs_, gt_).homogeneity < targets_.threshold)
+            mark_edge(a, b);
+        }
+      }
+      break;
+    }
+  }
+
+  // OOF2's aspect-ratio target: the eigenvalues of the nodes' second moments.
+  void mark_badly_shaped(std::size_t e) {
+    const auto& n = elements_[e];
+    if (targets_.only_quads && n.size() != 4) return;
+    double cx = 0, cy = 0;
+    for (std::size_t k : n) {
+      cx += CGAL::to_double(points_[k].x());
+      cy += CGAL::to_double(points_[k].y());
+    }
+    cx /= double(n.size());
+    cy /= double(n.size());
+    double xx = 0, xy = 0, yy = 0;
+    for (std::size_t k : n) {
+      const double x = CGAL::to_double(points_[k].x()) - cx, y = CGAL::to_double(points_[k].y()) - cy;
+      xx += x * x;
+      xy += x * y;
+      yy += y * y;
+    }
+    const double mean = (xx + yy) / 2, root = std::sqrt((xx - yy) * (xx - yy) / 4 + xy * xy);
+    const double lmax = mean + root, lmin = mean - root;
+    if (!(lmax > 0) || !(lmin / lmax < 1 / (targets_.threshold * targets_.threshold))) return;
+    // the two longest edges
+    std::vector<std::pair<FT, std::size_t>> lengths;
+    for (std::size_t k = 0; k < n.size(); ++k)
+      lengths.push_back({CGAL::squared_distance(points_[n[k]], points_[n[(k + 1) % n.size()]]), k});
+    std::stable_sort(lengths.begin(), lengths.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    const std::size_t k0 = lengths[0].second, k1 = lengths[1].second;
+    if (n.size() == 4 && (k0 + 2) % 4 != k1) return;
+    for (std::size_t k : {(std::min)(k0, k1), (std::max)(k0, k1)}) mark_edge(n[k], n[(k + 1) % n.size()]);
+  }
+
+  // ---- building the refined skeleton -------------------------------------
+  /// The marks of the directed edge a -> b as OOF2's fetch gives them.
+  std::size_t mark_count(std::size_t a, std::size_t b) const {
+    const auto found = marks_.find(key_of(a, b));
+    return found == marks_.end() ? 0 : found->second.fractions.size();
+  }
+
+  /// The new nodes on segment a -> b, ordered from a (made on first use).
+  std::vector<std::size_t> edge_nodes(std::size_t a, std::size_t b) {
+    const Key key = key_of(a, b);
+    auto made = edge_nodes_.find(key);
+    const auto found = marks_.find(key);
+    if (made == edge_nodes_.end()) {
+      std::vector<std::size_t> nodes;
+      if (found != marks_.end()) {
+        const Point& pu = points_[found->second.from];
+        const Point& pv = points_[found->second.to];
+        for (const FT& f : found->second.fractions) {
+          // A coordinate the two ends share (a side of the domain) is copied.
+          const FT x = pu.x() == pv.x() ? pu.x() : FT((FT(1) - f) * pu.x() + f * pv.x());
+          const FT y = pu.y() == pv.y() ? pu.y() : FT((FT(1) - f) * pu.y() + f * pv.y());
+          nodes.push_back(new_node(gt_.construct_point_2_object()(x, y)));
+        }
+      }
+      made = edge_nodes_.emplace(key, std::make_pair(found == marks_.end() ? a : found->second.from, nodes)).first;
+    }
+    std::vector<std::size_t> nodes = made->second.second;
+    if (made->second.first != a) std::reverse(nodes.begin(), nodes.end());
+    return nodes;
+  }
+
+  std::size_t new_node(const Point& p) {
+    points_.push_back(p);
+    return points_.size() - 1;
+  }
+
+  struct Resolved {
+    std::vector<Point> points; // interior points p1.. (and the centre, last)
+  };
+
+  Point label_point(const Rule_label& l, const std::vector<std::size_t>& corner,
+                    const std::vector<std::vector<std::size_t>>& edge, const Point& centre,
+                    const std::vector<Point>& interior) const {
+    switch (l.kind) {
+    case Rule_label::corner: return points_[corner[std::size_t(l.index)]];
+    case Rule_label::edge: return points_[edge[std::size_t(l.index)][std::size_t(l.which)]];
+    case Rule_label::centre: return centre;
+    case Rule_label::point: return interior[std::size_t(l.index)];
+    }
+    return centre;
+  }
+
+  std::vector<Point> interior_points(const Rule_candidate& c, const std::vector<std::size_t>& corner,
+                                     const std::vector<std::vector<std::size_t>>& edge,
+                                     const Point& centre) const {
+    std::vector<Point> interior;
+    for (const auto& terms : c.points) {
+      FT x(0), y(0);
+      for (const Rule_term& t : terms) {
+        const Point p = label_point(t.label, corner, edge, centre, interior);
+        const FT w = FT(double(t.numerator)) / FT(double(t.denominator));
+        x += w * p.x();
+        y += w * p.y();
+      }
+      interior.push_back(gt_.construct_point_2_object()(x, y));
+    }
+    return interior;
+  }
+
+  // The candidate energy of rules 5.
+  std::optional<double> candidate_energy(const Rule_candidate& c, const std::vector<std::size_t>& corner,
+                                         const std::vector<std::vector<std::size_t>>& edge,
+                                         const Point& centre, bool homogeneous_parent) const {
+    const std::vector<Point> interior = interior_points(c, corner, edge, centre);
+    double area_sum = 0, weighted = 0, shape_sum = 0;
+    for (const auto& child : c.children) {
+      std::vector<Point> p;
+      for (const Rule_label& l : child) p.push_back(label_point(l, corner, edge, centre, interior));
+      if (is_illegal_polygon(p.data(), p.size(), gt_)) return std::nullopt;
+      Element_points<Point> e;
+      for (std::size_t k = 0; k < p.size(); ++k) e.point[k] = p[k];
+      e.size = p.size();
+      const double a = CGAL::to_double(element_area(e, gt_));
+      const double h = homogeneous_parent ? 1.0 : CGAL::to_double(homogeneity(p.data(), p.size(), runs_, gt_).homogeneity);
+      area_sum += a;
+      weighted += a * h;
+      shape_sum += shape_energy(p.data(), p.size(), gt_);
+    }
+    return alpha_ * (1 - weighted / area_sum) + (1 - alpha_) * shape_sum / double(c.children.size());
+  }
+
+  void build(Refine_report& report) {
+    const auto& rules = quick_rule_set();
+    std::vector<std::vector<std::size_t>> children;
+    std::vector<std::optional<Element_homogeneity<FT>>> child_h;
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      const auto& n = elements_[e];
+      const std::size_t N = n.size();
+      std::vector<std::size_t> m(N);
+      for (std::size_t k = 0; k < N; ++k) m[k] = mark_count(n[k], n[(k + 1) % N]);
+      std::size_t rotation = 0, best = 0;
+      for (std::size_t i = 0; i < N; ++i) {
+        std::size_t value = 0;
+        for (std::size_t k = 0; k < N; ++k) value = value * 32 + m[(i + k) % N];
+        if (i == 0 || value > best) {
+          best = value;
+          rotation = i;
+        }
+      }
+      std::string signature;
+      for (std::size_t k = 0; k < N; ++k) signature += char('0' + m[(rotation + k) % N]);
+      const auto rule = rules.find(signature);
+      if (rule == rules.end())
+        throw Invalid_skeleton("no refinement rule for signature " + signature);
+      std::vector<std::size_t> corner(N);
+      for (std::size_t k = 0; k < N; ++k) corner[k] = n[(rotation + k) % N];
+      std::vector<std::vector<std::size_t>> edge(N);
+      for (std::size_t k = 0; k < N; ++k) edge[k] = edge_nodes(corner[k], corner[(k + 1) % N]);
+      FT cx(0), cy(0);
+      for (std::size_t k : corner) {
+        cx += points_[k].x();
+        cy += points_[k].y();
+      }
+      const Point centre = gt_.construct_point_2_object()(cx / FT(double(N)), cy / FT(double(N)));
+      const bool homogeneous_parent = homogeneity_[e] && homogeneity_[e]->homogeneity == FT(1);
+      std::size_t chosen = 0;
+      if (rule->second.candidates.size() > 1 && rule->second.selection != Rule_selection::fixed) {
+        double best_energy = 100000;
+        std::optional<std::size_t> choice;
+        for (std::size_t c = 0; c < rule->second.candidates.size(); ++c) {
+          const auto energy = candidate_energy(rule->second.candidates[c], corner, edge, centre, homogeneous_parent);
+          if (energy && *energy < best_energy - 1e-10) {
+            best_energy = *energy;
+            choice = c;
+          }
+        }
+        if (!choice)
+          throw Invalid_skeleton("refinement failed: no legal subdivision of element " + std::to_string(e) +
+                                 " (signature " + signature + ")");
+        chosen = *choice;
+      }
+      const Rule_candidate& candidate = rule->second.candidates[chosen];
+      // Interior nodes of the chosen candidate only.
+      std::vector<Point> interior = interior_points(candidate, corner, edge, centre);
+      std::vector<std::size_t> interior_ids;
+      for (const Point& p : interior) interior_ids.push_back(new_node(p));
+      std::optional<std::size_t> centre_id;
+      for (const auto& child : candidate.children) {
+        std::vector<std::size_t> ids;
+        for (const Rule_label& l : child) {
+          switch (l.kind) {
+          case Rule_label::corner: ids.push_back(corner[std::size_t(l.index)]); break;
+          case Rule_label::edge: ids.push_back(edge[std::size_t(l.index)][std::size_t(l.which)]); break;
+          case Rule_label::point: ids.push_back(interior_ids[std::size_t(l.index)]); break;
+          case Rule_label::centre:
+            if (!centre_id) centre_id = new_node(centre);
+            ids.push_back(*centre_id);
+            break;
+          }
+        }
+        children.push_back(ids);
+        child_h.push_back(homogeneous_parent ? homogeneity_[e] : std::nullopt);
+      }
+      if (candidate.children.size() > 1) ++report.elements_refined;
+    }
+    // The new skeleton, with the old nodes first, in order.
+    Mesh result;
+    std::vector<typename Mesh::Vertex_index> vertex;
+    for (const Point& p : points_) vertex.push_back(result.add_vertex(p));
+    for (const auto& c : children) {
+      std::vector<typename Mesh::Vertex_index> face;
+      for (std::size_t id : c) face.push_back(vertex[id]);
+      if (result.add_face(face) == Mesh::null_face())
+        throw Invalid_skeleton("refinement produced a non-manifold skeleton");
+    }
+    auto pinned = pinned_map(result);
+    if (const auto old_pinned = find_property_map<typename Mesh::Vertex_index, bool>(mesh_, "v:pinned"))
+      for (std::size_t k = 0; k < old_vertices_.size(); ++k) put(pinned, vertex[k], get(*old_pinned, old_vertices_[k]));
+    assign_boundary_mobility(result, runs_.domain());
+    // A homogeneous parent passes H = 1 and its category to its children.
+    auto h_map = homogeneity_map(result);
+    auto c_map = category_map(result);
+    std::size_t k = 0;
+    for (auto f : result.faces()) {
+      if (child_h[k]) {
+        put(h_map, f, CGAL::to_double(child_h[k]->homogeneity));
+        put(c_map, f, child_h[k]->category);
+      } else {
+        const auto h = element_homogeneity(f, result, runs_);
+        put(h_map, f, CGAL::to_double(h.homogeneity));
+        put(c_map, f, h.category);
+      }
+      ++k;
+    }
+    for (const auto& [key, m] : marks_) report.segments_marked += m.fractions.empty() ? 0 : 1;
+    report.elements_after = result.number_of_faces();
+    report.nodes_after = result.number_of_vertices();
+    mesh_ = std::move(result);
+  }
+
+  Mesh& mesh_;
+  const Category_runs& runs_;
+  GeomTraits gt_;
+  Refinement_targets targets_;
+  Refinement_divider divider_;
+  double minlength_;
+  double alpha_;
+  std::vector<Point> points_;
+  std::vector<typename Mesh::Vertex_index> old_vertices_;
+  std::vector<std::vector<std::size_t>> elements_;
+  std::vector<std::optional<Element_homogeneity<FT>>> homogeneity_;
+  std::map<Key, Marks> marks_;
+  std::map<Key, bool> examined_;
+  std::map<Key, std::pair<std::size_t, std::vector<std::size_t>>> edge_nodes_;
+};
+
+} // namespace internal
+} // namespace phasemesh
+
+#endif // PHASEMESH_INTERNAL_REFINE_REFINE_WORKER_H
