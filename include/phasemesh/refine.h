@@ -18,11 +18,13 @@
 //    and the result stays conforming.
 // 2. Signature. Each element counts the marks on its edges; the element is
 //    rotated to the start that reads largest in base 32 (the first wins).
-// 3. Rule. The rule for the signature (rule set Quick, OOF2's default)
-//    subdivides the element; where a rule offers candidates, the one with the
-//    lowest energy alpha (1 - sum A H / sum A) + (1 - alpha) mean(shape
-//    energy) among the legal ones wins, and a later one must be lower by more
-//    than 1e-10. New nodes on a segment are made once and shared; a node on
+// 3. Rule. The rule for the signature (rule set Quick, OOF2's default, or
+//    Large) subdivides the element; where a rule offers candidates, the one
+//    with the lowest energy alpha (1 - sum A H / sum A) + (1 - alpha)
+//    mean(shape energy) among the legal ones wins, and a later one must be
+//    lower by more than 1e-10. Most Large rules also try every way of
+//    splitting their quads into two triangles (OOF2's theVeryBest). The
+//    tables are OOF2's (phasemesh/internal/refine/rule_tables.h). New nodes on a segment are made once and shared; a node on
 //    a side of the domain keeps the side's coordinate exactly.
 // There is no randomness: the result is determined by the skeleton.
 //
@@ -32,7 +34,7 @@
 // - divider: Refinement_divider::bisection (default), trisection or
 //   transition_points;
 // - minlength: double, in pixels, default 2.0 (OOF2's); 0 marks every segment;
-// - rule_set: Refinement_rule_set::quick (default);
+// - rule_set: Refinement_rule_set::quick (default) or large;
 // - alpha: double in [0, 1], default 0.3 (OOF2's GUI default);
 // - geom_traits.
 // Throws Invalid_parameter (the mesh untouched) for alpha outside [0, 1], a

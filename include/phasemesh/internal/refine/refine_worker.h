@@ -31,8 +31,10 @@ namespace phasemesh {
 /// How refine() divides a marked segment.
 enum class Refinement_divider { bisection, trisection, transition_points };
 
-/// Which rules refine() applies (OOF2's rule sets; Quick is OOF2's default).
-enum class Refinement_rule_set { quick };
+/// Which rules refine() applies (OOF2's rule sets; Quick is OOF2's default
+/// and the one its Auto uses; Large tries more topologies, splits quads
+/// into triangles where that lowers the energy, and is slower).
+enum class Refinement_rule_set { quick, large };
 
 /// Which elements or segments refine() marks (OOF2's refinement targets).
 struct Refinement_targets {
@@ -109,8 +111,7 @@ public:
                 const Refinement_targets& targets, Refinement_divider divider, double minlength,
                 Refinement_rule_set rules, double alpha)
     : mesh_(mesh), runs_(runs), gt_(gt), targets_(targets), divider_(divider),
-      minlength_(minlength), alpha_(alpha) {
-    (void)rules;
+      minlength_(minlength), rule_set_(rules), alpha_(alpha) {
     if (!(alpha >= 0 && alpha <= 1)) throw Invalid_parameter("alpha must be in [0, 1]");
     if (!(minlength >= 0) || !std::isfinite(minlength))
       throw Invalid_parameter("minlength must be a finite number >= 0 (in pixels)");
@@ -410,7 +411,7 @@ private:
   }
 
   void build(Refine_report& report) {
-    const auto& rules = quick_rule_set();
+    const auto& rules = rule_set_ == Refinement_rule_set::large ? large_rule_set() : quick_rule_set();
     std::vector<std::vector<std::size_t>> children;
     std::vector<std::optional<Element_homogeneity<FT>>> child_h;
     for (std::size_t e = 0; e < elements_.size(); ++e) {
@@ -443,12 +444,19 @@ private:
       }
       const Point centre = gt_.construct_point_2_object()(cx / FT(double(N)), cy / FT(double(N)));
       const bool homogeneous_parent = homogeneity_[e] && homogeneity_[e]->homogeneity == FT(1);
+      const std::vector<Rule_candidate> split = rule->second.selection == Rule_selection::best_split
+                                                    ? split_variants(rule->second.candidates)
+                                                    : std::vector<Rule_candidate>();
+      const std::vector<Rule_candidate>& candidates =
+          rule->second.selection == Rule_selection::best_split ? split : rule->second.candidates;
       std::size_t chosen = 0;
-      if (rule->second.candidates.size() > 1 && rule->second.selection != Rule_selection::fixed) {
+      if (rule->second.selection != Rule_selection::fixed) {
+        // OOF2's theBetter: the first candidate lower by more than 1e-10 than
+        // every legal one before it.
         double best_energy = 100000;
         std::optional<std::size_t> choice;
-        for (std::size_t c = 0; c < rule->second.candidates.size(); ++c) {
-          const auto energy = candidate_energy(rule->second.candidates[c], corner, edge, centre, homogeneous_parent);
+        for (std::size_t c = 0; c < candidates.size(); ++c) {
+          const auto energy = candidate_energy(candidates[c], corner, edge, centre, homogeneous_parent);
           if (energy && *energy < best_energy - 1e-10) {
             best_energy = *energy;
             choice = c;
@@ -459,7 +467,7 @@ private:
                                  " (signature " + signature + ")");
         chosen = *choice;
       }
-      const Rule_candidate& candidate = rule->second.candidates[chosen];
+      const Rule_candidate& candidate = candidates[chosen];
       // Interior nodes of the chosen candidate only.
       std::vector<Point> interior = interior_points(candidate, corner, edge, centre);
       std::vector<std::size_t> interior_ids;
@@ -524,6 +532,7 @@ private:
   Refinement_targets targets_;
   Refinement_divider divider_;
   double minlength_;
+  Refinement_rule_set rule_set_;
   double alpha_;
   std::vector<Point> points_;
   std::vector<typename Mesh::Vertex_index> old_vertices_;

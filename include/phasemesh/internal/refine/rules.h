@@ -117,6 +117,55 @@ inline const std::map<std::string, Rule>& quick_rule_set() {
   return rules;
 }
 
+/// The Large rules, with Quick's for the signatures Large has none for
+/// (000, 100, 0000).
+inline const std::map<std::string, Rule>& large_rule_set() {
+  static const std::map<std::string, Rule> rules = [] {
+    std::map<std::string, Rule> r = parse_rule_set(large_rules);
+    for (const auto& [signature, rule] : quick_rule_set()) r.emplace(signature, rule);
+    return r;
+  }();
+  return rules;
+}
+
+/// OOF2's theVeryBest expansion: every candidate with q quads becomes 3^q
+/// variants (each quad kept, split along a-c, or split along b-d; the last
+/// quad varying fastest), whose children are the candidate's triangles in
+/// order followed by its quads or their halves in order.
+inline std::vector<Rule_candidate> split_variants(const std::vector<Rule_candidate>& candidates) {
+  std::vector<Rule_candidate> variants;
+  for (const Rule_candidate& c : candidates) {
+    std::vector<std::vector<Rule_label>> triangles, quads;
+    for (const auto& child : c.children) (child.size() == 3 ? triangles : quads).push_back(child);
+    if (quads.empty()) {
+      variants.push_back(c);
+      continue;
+    }
+    std::vector<int> choice(quads.size(), 0); // 0 none, 1 left (a-c), 2 right (b-d)
+    for (;;) {
+      Rule_candidate v{c.points, triangles};
+      for (std::size_t k = 0; k < quads.size(); ++k) {
+        const auto& q = quads[k];
+        if (choice[k] == 0) {
+          v.children.push_back(q);
+        } else if (choice[k] == 1) {
+          v.children.push_back({q[0], q[1], q[2]});
+          v.children.push_back({q[0], q[2], q[3]});
+        } else {
+          v.children.push_back({q[0], q[1], q[3]});
+          v.children.push_back({q[1], q[2], q[3]});
+        }
+      }
+      variants.push_back(v);
+      std::size_t k = quads.size();
+      while (k > 0 && choice[k - 1] == 2) choice[--k] = 0;
+      if (k == 0) break;
+      ++choice[k - 1];
+    }
+  }
+  return variants;
+}
+
 } // namespace internal
 } // namespace phasemesh
 
