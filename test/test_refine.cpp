@@ -117,3 +117,115 @@ TEMPLATE_TEST_CASE("the other refinements match OOF2's node and element counts",
     CHECK(phasemesh::number_of_faces_of_degree(mesh, 4) == c.quads);
   }
 }
+
+TEMPLATE_TEST_CASE("eight successive bisections of small.ppm stay valid and conforming", "[refine]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  phasemesh::Label_image image = phasemesh::read_label_image(bundled("small.ppm"));
+  image.set_physical_size(20, 20);
+  const Category_runs runs(image);
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, phasemesh::domain_of(image), 4, 4);
+  auto pinned = phasemesh::pinned_map(mesh);
+  put(pinned, typename Mesh::Vertex_index(6), true);
+  const auto pinned_point = mesh.point(typename Mesh::Vertex_index(6));
+  std::size_t previous = mesh.number_of_faces();
+  for (int pass = 0; pass < 8; ++pass) {
+    INFO("pass " << pass);
+    const auto report = phasemesh::refine(mesh, runs, params::alpha(0.8)); // minlength 2 px
+    // check_skeleton fails on a hanging node: it would leave a border
+    // segment inside the domain.
+    require_valid(mesh, phasemesh::domain_of(image));
+    CHECK(report.elements_after == mesh.number_of_faces());
+    CHECK(report.elements_after >= previous);
+    previous = report.elements_after;
+  }
+  CHECK(previous > 1000);
+  // The pinned node is still there and still pinned.
+  std::size_t found = 0;
+  auto after = phasemesh::pinned_map(mesh);
+  for (auto v : mesh.vertices())
+    if (mesh.point(v) == pinned_point) found += get(after, v) ? 1 : 100;
+  CHECK(found == 1);
+}
+
+TEMPLATE_TEST_CASE("refinement targets", "[refine]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  auto grid = [](const phasemesh::Domain& d, std::size_t nx, std::size_t ny) {
+    Mesh m;
+    phasemesh::make_grid_skeleton(m, d, nx, ny);
+    return m;
+  };
+  const phasemesh::Domain square{2, 2, 2, 2};
+  const Category_runs uniform(phasemesh::Label_image(2, 2));
+  {
+    Mesh m = grid(square, 2, 2);
+    phasemesh::refine(m, uniform, params::refinement_targets(Refinement_targets::all_elements()).minlength(0.0));
+    CHECK(m.number_of_faces() == 16);
+    CHECK(m.number_of_vertices() == 25);
+    require_valid(m, square);
+  }
+  {
+    // Element 0 gets four marks (1111: four quads); its neighbours see one
+    // mark each (1000: three triangles); element 3 is copied.
+    Mesh m = grid(square, 2, 2);
+    phasemesh::refine(m, uniform, params::refinement_targets(Refinement_targets::selected_elements({0})).minlength(0.0));
+    CHECK(m.number_of_faces() == 4 + 3 + 3 + 1);
+    CHECK(m.number_of_vertices() == 9 + 4 + 1);
+    require_valid(m, square);
+    CHECK_THROWS_AS(phasemesh::refine(m, uniform, params::refinement_targets(Refinement_targets::selected_elements({99}))),
+                    phasemesh::Invalid_parameter);
+  }
+  {
+    // Heterogeneous segments: only the bottom and top sides cross the
+    // category boundary, so the quad is cut in two (1010).
+    phasemesh::Label_image image(4, 1, {0, 0, 0, 1});
+    const Category_runs runs(image);
+    const phasemesh::Domain d = phasemesh::domain_of(image);
+    Mesh m = grid(d, 1, 1);
+    phasemesh::refine(m, runs, params::refinement_targets(Refinement_targets::heterogeneous_segments(0.9)).minlength(0.0));
+    CHECK(m.number_of_faces() == 2);
+    CHECK(phasemesh::number_of_faces_of_degree(m, 4) == 2);
+    require_valid(m, d);
+  }
+  {
+    // Badly shaped: a 10 x 1 quad has aspect ratio 10 > 5; its two long
+    // sides are opposite, so it is cut across them.
+    const phasemesh::Domain d{10, 1, 10, 1};
+    const Category_runs runs(phasemesh::Label_image(10, 1));
+    Mesh m = grid(d, 1, 1);
+    phasemesh::refine(m, runs, params::refinement_targets(Refinement_targets::badly_shaped_elements(5.0)).minlength(0.0));
+    CHECK(m.number_of_faces() == 2);
+    require_valid(m, d);
+    Mesh square_one = grid(square, 1, 1);
+    phasemesh::refine(square_one, uniform, params::refinement_targets(Refinement_targets::badly_shaped_elements(5.0)).minlength(0.0));
+    CHECK(square_one.number_of_faces() == 1);
+  }
+  {
+    // Bad parameters leave the mesh as it was.
+    Mesh m = grid(square, 2, 2);
+    CHECK_THROWS_AS(phasemesh::refine(m, uniform, params::alpha(1.5)), phasemesh::Invalid_parameter);
+    CHECK_THROWS_AS(phasemesh::refine(m, uniform, params::minlength(-1.0)), phasemesh::Invalid_parameter);
+    CHECK_THROWS_AS(phasemesh::refine(m, uniform, params::minlength(double(NAN))), phasemesh::Invalid_parameter);
+    CHECK(m.number_of_faces() == 4);
+  }
+}
+
+TEMPLATE_TEST_CASE("snap_refine is refine with transition points, and refine is deterministic",
+                   "[refine][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Label_image image = small_label_image(20);
+  const Category_runs runs(image);
+  auto run = [&] {
+    Mesh mesh;
+    phasemesh::read_skeleton_json(reference_skeleton("modbase"), mesh);
+    phasemesh::snap_refine(mesh, runs, params::minlength(0.1).alpha(0.5));
+    return mesh;
+  };
+  const Mesh a = run(), b = run();
+  CHECK(element_keys(a) == element_keys(read_json(reference_skeleton("snaprefine_1"))));
+  std::vector<typename TestType::Point_2> pa, pb;
+  for (auto v : a.vertices()) pa.push_back(a.point(v));
+  for (auto v : b.vertices()) pb.push_back(b.point(v));
+  CHECK(pa == pb);
+}
