@@ -6,3 +6,7 @@ add_executable(bench_category_areas bench_category_areas.cpp)
 target_link_libraries(bench_category_areas PRIVATE phasemesh::io benchmark::benchmark)
 target_include_directories(bench_category_areas PRIVATE ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(bench_category_areas PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+
+add_executable(bench_refine bench_refine.cpp)
+target_link_libraries(bench_refine PRIVATE phasemesh::io benchmark::benchmark)
+target_compile_definitions(bench_refine PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")

@@ -59,6 +59,34 @@ then ok; else bad "stats on modbase: $out"; fi
 out=$("$tool" stats --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/autoskel.json")
 if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['elements']==329 and s['triangles']==237 and abs(s['homogeneity_index']-0.98165)<5e-6 and s['below_0.9']==25, s" "$out"; then ok; else bad "stats on autoskel: $out"; fi
 
+# refine and snap-refine reproduce OOF2's references (geometry compared as the
+# reference README says: corners rounded to 1e-9, rotated to the largest)
+same_geometry() {
+  "$python" - "$1" "$2" <<'PY'
+import json, sys
+def keys(path):
+    j = json.load(open(path))
+    out = []
+    for e in j["elements"]:
+        k = [(round(j["nodes"][n][0] * 1e9), round(j["nodes"][n][1] * 1e9)) for n in e]
+        m = k.index(max(k))
+        out.append(tuple(k[m:] + k[:m]))
+    return sorted(out)
+assert keys(sys.argv[1]) == keys(sys.argv[2]), "geometry differs"
+PY
+}
+out=$("$tool" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modbase.json" --minlength 0 --alpha 0.5 -o "$work/r2.json" -o "$work/r2.vtu")
+if same_geometry "$work/r2.json" "$ref/skeletons/refine_2.json" && [[ $out == *'"elements":215'* ]]; then ok; else bad "refine = refine_2: $out"; fi
+out=$("$tool" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modbase.json" --divider trisection --minlength 0 --alpha 0.5 -o "$work/r1.json")
+if same_geometry "$work/r1.json" "$ref/skeletons/refine_1.json"; then ok; else bad "refine = refine_1: $out"; fi
+out=$("$tool" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modtriangle.json" --targets heterogeneous:0.6 --minlength 0 --alpha 0.5 -o "$work/r7.json")
+if same_geometry "$work/r7.json" "$ref/skeletons/refine_7.json"; then ok; else bad "refine = refine_7: $out"; fi
+out=$("$tool" snap-refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modbase.json" --minlength 0.1 --alpha 0.5 -o "$work/s1.json")
+if same_geometry "$work/s1.json" "$ref/skeletons/snaprefine_1.json"; then ok; else bad "snap-refine = snaprefine_1: $out"; fi
+printf '0 5\n9\n' > "$work/selected.txt"
+out=$("$tool" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modbase.json" --targets "selected:$work/selected.txt" --rules large -o "$work/sel.json")
+if [[ $out == *'"illegal":0'* ]] && "$python" -c "import json,sys; assert len(json.load(open(sys.argv[1]))['elements']) > 64" "$work/sel.json"; then ok; else bad "refine selected: $out"; fi
+
 out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
 if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
 out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")
@@ -123,6 +151,19 @@ refuse "stats: skeleton is not JSON" stats --image "$data/small.ppm" --skeleton 
 refuse "stats: csv extension" stats --image "$data/small.ppm" --skeleton "$ref/skeletons/modbase.json" --csv "$work/out/s.txt"
 refuse "stats: --size is the file's" stats --image "$data/small.ppm" --size 3 3 --skeleton "$ref/skeletons/modbase.json"
 refuse "stats: no skeleton" stats --image "$data/small.ppm"
+m="$ref/skeletons/modbase.json"
+printf '0 x\n' > "$work/bad_selection.txt"
+refuse "refine: unknown targets" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --targets plenty -o "$o"
+refuse "refine: threshold not a number" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --targets heterogeneous:high -o "$o"
+refuse "refine: threshold nan" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --targets heterogeneous:nan -o "$o"
+refuse "refine: selection file missing" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --targets "selected:$work/none.txt" -o "$o"
+refuse "refine: selection not indices" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --targets "selected:$work/bad_selection.txt" -o "$o"
+refuse "refine: unknown divider" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --divider halves -o "$o"
+refuse "refine: unknown rules" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --rules medium -o "$o"
+refuse "refine: alpha above 1" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --alpha 2 -o "$o"
+refuse "refine: negative minlength" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --minlength -1 -o "$o"
+refuse "refine: image of another size" refine --image "$data/composition.png" --skeleton "$m" -o "$o"
+refuse "snap-refine: no divider option" snap-refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --divider bisection -o "$o"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"

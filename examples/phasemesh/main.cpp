@@ -11,11 +11,13 @@
 #include "tool.h"
 
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/refine.h>
 #include <phasemesh/version.h>
 
 #include <phasemesh/io/skeleton_json.h>
 
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -108,15 +110,10 @@ struct Stats_command {
 
   void run() {
     if (!csv.empty()) Outputs({"csv"}).check_path(csv);
-    Mesh mesh;
-    const phasemesh::Skeleton_file_info info = phasemesh::read_skeleton_json(skeleton, mesh);
-    phasemesh::Label_image labels = image.read();
-    if (labels.width() != info.domain.pixels_x || labels.height() != info.domain.pixels_y)
-      throw phasemesh::Invalid_parameter(
-          "the skeleton was made on a " + std::to_string(info.domain.pixels_x) + " x " +
-          std::to_string(info.domain.pixels_y) + " pixel image, but " + image.path + " has " +
-          std::to_string(labels.width()) + " x " + std::to_string(labels.height()) + " pixels");
-    labels.set_physical_size(info.domain.width, info.domain.height);
+    const Skeleton_input in = Skeleton_input::read(skeleton, image);
+    const Mesh& mesh = in.mesh;
+    const phasemesh::Label_image& labels = in.image;
+    const phasemesh::Skeleton_file_info info{in.domain, ""};
     const auto start = std::chrono::steady_clock::now();
     const auto measures = phasemesh::measure_elements(mesh, phasemesh::Category_runs(labels));
     const double seconds =
@@ -137,6 +134,109 @@ struct Stats_command {
   }
 };
 
+/// refine and snap-refine.
+struct Refine_command {
+  Image_options image;
+  Outputs outputs{{"json", "vtu", "svg"}};
+  Picture_options picture;
+  std::string skeleton;
+  std::string targets = "heterogeneous:0.9";
+  std::string divider = "bisection";
+  std::string rules = "quick";
+  double minlength = 2.0;
+  double alpha = 0.3;
+  bool snap = false;
+
+  void add_to(CLI::App& app, bool snap_refine) {
+    snap = snap_refine;
+    auto* c = snap ? app.add_subcommand("snap-refine", "refine where segments cross category boundaries "
+                                                       "(refine with the transition-point divider)")
+                   : app.add_subcommand("refine", "split elements along marked segments, as OOF2's Refine");
+    image.add_to(*c, false, false);
+    c->add_option("--skeleton", skeleton, "skeleton to refine (.json); it gives the physical size")->required();
+    c->add_option("--targets", targets,
+                  "heterogeneous:T (H < T, default 0.9), all, badly-shaped:T (aspect ratio > T), "
+                  "heterogeneous-segments:T, or selected:FILE (element indices)");
+    if (!snap)
+      c->add_option("--divider", divider, "bisection (default), trisection or transition-points");
+    c->add_option("--minlength", minlength, "in pixels: shorter segments are not divided (default 2.0)");
+    c->add_option("--rules", rules, "quick (default) or large");
+    c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
+    outputs.add_to(*c);
+    picture.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  static double threshold_of(const std::string& text, const std::string& option) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size() || !std::isfinite(value))
+      throw phasemesh::Invalid_parameter("--targets " + option + ": '" + text + "' is not a number");
+    return value;
+  }
+
+  phasemesh::Refinement_targets parse_targets() const {
+    const std::size_t colon = targets.find(':');
+    const std::string kind = targets.substr(0, colon);
+    const std::string argument = colon == std::string::npos ? "" : targets.substr(colon + 1);
+    using T = phasemesh::Refinement_targets;
+    if (kind == "all" && colon == std::string::npos) return T::all_elements();
+    if (kind == "heterogeneous") return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : threshold_of(argument, kind));
+    if (kind == "badly-shaped") return T::badly_shaped_elements(colon == std::string::npos ? 5.0 : threshold_of(argument, kind));
+    if (kind == "heterogeneous-segments")
+      return T::heterogeneous_segments(colon == std::string::npos ? 0.9 : threshold_of(argument, kind));
+    if (kind == "selected" && !argument.empty()) {
+      const std::vector<unsigned char> bytes = phasemesh::internal::read_file_bytes(argument);
+      std::istringstream in(std::string(bytes.begin(), bytes.end()));
+      std::vector<std::size_t> faces;
+      std::string word;
+      while (in >> word) {
+        if (word.find_first_not_of("0123456789") != std::string::npos || word.size() > 12)
+          throw phasemesh::Invalid_parameter(argument + ": '" + word + "' is not an element index");
+        faces.push_back(std::size_t(std::stoull(word)));
+      }
+      return T::selected_elements(faces);
+    }
+    throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
+                                       "': use heterogeneous:T, all, badly-shaped:T, "
+                                       "heterogeneous-segments:T or selected:FILE");
+  }
+
+  void run() {
+    const phasemesh::Svg_options svg = picture.svg();
+    outputs.check();
+    const phasemesh::Refinement_targets target = parse_targets();
+    phasemesh::Refinement_divider d = phasemesh::Refinement_divider::transition_points;
+    if (!snap) {
+      if (divider == "bisection") d = phasemesh::Refinement_divider::bisection;
+      else if (divider == "trisection") d = phasemesh::Refinement_divider::trisection;
+      else if (divider != "transition-points")
+        throw phasemesh::Invalid_parameter("unknown --divider '" + divider +
+                                           "': use bisection, trisection or transition-points");
+    }
+    phasemesh::Refinement_rule_set r = phasemesh::Refinement_rule_set::quick;
+    if (rules == "large") r = phasemesh::Refinement_rule_set::large;
+    else if (rules != "quick") throw phasemesh::Invalid_parameter("unknown --rules '" + rules + "': use quick or large");
+    Skeleton_input in = Skeleton_input::read(skeleton, image);
+    const phasemesh::Category_runs runs(in.image);
+    namespace np = phasemesh::parameters;
+    const auto start = std::chrono::steady_clock::now();
+    phasemesh::refine(in.mesh, runs,
+                      np::refinement_targets(target).divider(d).minlength(minlength).rule_set(r).alpha(alpha));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto measures = measure(in.mesh, runs);
+    outputs.write([&](const std::string& extension, std::ostream& out) {
+      write_mesh(extension, out, in.mesh, in.image, svg);
+    });
+    std::cout << summary(in.mesh, measures, in.domain, seconds).dump() << std::endl;
+  }
+};
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -148,6 +248,9 @@ int main(int argc, char** argv) {
   grid.add_to(app);
   Stats_command stats;
   stats.add_to(app);
+  Refine_command refine, snap_refine;
+  refine.add_to(app, false);
+  snap_refine.add_to(app, true);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

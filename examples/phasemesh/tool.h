@@ -134,6 +134,29 @@ private:
   std::vector<std::string> paths_;
 };
 
+/// A skeleton file and the image it was made on: the image gets the
+/// skeleton's physical size, and must have its pixel counts.
+struct Skeleton_input {
+  Mesh mesh;
+  phasemesh::Label_image image{1, 1};
+  phasemesh::Domain domain;
+
+  static Skeleton_input read(const std::string& skeleton, const Image_options& image_options) {
+    Skeleton_input in;
+    const phasemesh::Skeleton_file_info info = phasemesh::read_skeleton_json(skeleton, in.mesh);
+    in.image = image_options.read();
+    if (in.image.width() != info.domain.pixels_x || in.image.height() != info.domain.pixels_y)
+      throw phasemesh::Invalid_parameter(
+          "the skeleton was made on a " + std::to_string(info.domain.pixels_x) + " x " +
+          std::to_string(info.domain.pixels_y) + " pixel image, but " + image_options.path +
+          " has " + std::to_string(in.image.width()) + " x " + std::to_string(in.image.height()) +
+          " pixels");
+    in.image.set_physical_size(info.domain.width, info.domain.height);
+    in.domain = info.domain;
+    return in;
+  }
+};
+
 /// The --svg-fill option of subcommands that write pictures.
 struct Picture_options {
   std::string fill = "pixels";

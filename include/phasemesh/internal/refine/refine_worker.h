@@ -312,7 +312,7 @@ private:
     // the two longest edges
     std::vector<std::pair<FT, std::size_t>> lengths;
     for (std::size_t k = 0; k < n.size(); ++k)
-      lengths.push_back({CGAL::squared_distance(points_[n[k]], points_[n[(k + 1) % n.size()]]), k});
+      lengths.push_back({gt_.compute_squared_distance_2_object()(points_[n[k]], points_[n[(k + 1) % n.size()]]), k});
     std::stable_sort(lengths.begin(), lengths.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     const std::size_t k0 = lengths[0].second, k1 = lengths[1].second;
     if (n.size() == 4 && (k0 + 2) % 4 != k1) return;
