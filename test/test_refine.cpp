@@ -229,3 +229,35 @@ TEMPLATE_TEST_CASE("snap_refine is refine with transition points, and refine is 
   for (auto v : b.vertices()) pb.push_back(b.point(v));
   CHECK(pa == pb);
 }
+
+TEMPLATE_TEST_CASE("snap refine at minlength 2 averages the marks of the two sides", "[refine][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  // reference/oof2-refinement-rules.md 10.8: on segment 22-31 of modbase the
+  // two sides give 0.28 and 0.3333 and, at minlength 2.0, are averaged to
+  // 0.30667: the node (10, 6.733333), which is in OOF2's snaprefine_2.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs(small_label_image(20));
+  Mesh mesh;
+  phasemesh::read_skeleton_json(reference_skeleton("modbase"), mesh);
+  phasemesh::snap_refine(mesh, runs, params::minlength(2.0).alpha(0.5));
+  require_valid(mesh, runs.domain());
+  std::size_t found = 0;
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    found += CGAL::to_double(p.x()) == 10.0 && std::abs(CGAL::to_double(p.y()) - 6.7333333333) < 1e-9;
+  }
+  CHECK(found == 1);
+}
+
+TEMPLATE_TEST_CASE("selected elements from a face property map", "[refine]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  Mesh m;
+  const phasemesh::Domain square{2, 2, 2, 2};
+  phasemesh::make_grid_skeleton(m, square, 2, 2);
+  auto selected = m.template add_property_map<typename Mesh::Face_index, bool>("f:selected", false).first;
+  put(selected, typename Mesh::Face_index(3), true);
+  const Category_runs uniform(phasemesh::Label_image(2, 2));
+  phasemesh::refine(m, uniform, params::refinement_targets(Refinement_targets::selected_elements(m, selected)).minlength(0.0));
+  CHECK(m.number_of_faces() == 4 + 3 + 3 + 1);
+  require_valid(m, square);
+}

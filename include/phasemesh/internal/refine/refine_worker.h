@@ -66,6 +66,18 @@ struct Refinement_targets {
     t.selected = std::move(faces);
     return t;
   }
+  /// The elements of `mesh` for which the face property map `selected`
+  /// (value convertible to bool) is true.
+  template <class Mesh, class FaceSelectionMap>
+  static Refinement_targets selected_elements(const Mesh& mesh, const FaceSelectionMap& selected) {
+    std::vector<std::size_t> faces;
+    std::size_t k = 0;
+    for (auto f : mesh.faces()) {
+      if (get(selected, f)) faces.push_back(k);
+      ++k;
+    }
+    return selected_elements(std::move(faces));
+  }
   /// Elements whose aspect ratio (from the second moments of their nodes)
   /// exceeds threshold (OOF2: 5.0); their two longest edges are marked
   /// (for quads only if they are opposite).
