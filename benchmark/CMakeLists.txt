@@ -10,3 +10,7 @@ target_compile_definitions(bench_category_areas PRIVATE PHASEMESH_DATA_DIR="${PH
 add_executable(bench_refine bench_refine.cpp)
 target_link_libraries(bench_refine PRIVATE phasemesh::io benchmark::benchmark)
 target_compile_definitions(bench_refine PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+
+add_executable(bench_anneal bench_anneal.cpp)
+target_link_libraries(bench_anneal PRIVATE phasemesh::io benchmark::benchmark)
+target_compile_definitions(bench_anneal PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")

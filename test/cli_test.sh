@@ -87,6 +87,21 @@ printf '0 5\n9\n' > "$work/selected.txt"
 out=$("$tool" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modbase.json" --targets "selected:$work/selected.txt" --rules large -o "$work/sel.json")
 if [[ $out == *'"illegal":0'* ]] && "$python" -c "import json,sys; assert len(json.load(open(sys.argv[1]))['elements']) > 64" "$work/sel.json"; then ok; else bad "refine selected: $out"; fi
 
+# node movers on OOF2's inputs with OOF2's parameters
+L="--image $data/small_categories.pgm --labels"
+out=$("$tool" anneal $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.6 --delta 1 --iterations 5 --seed 4 -o "$work/an.json")
+out2=$("$tool" anneal $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.6 --delta 1 --iterations 5 --seed 4 -o "$work/an2.json")
+if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['homogeneity_index']>=0.83 and s['illegal']==0, s" "$out" && cmp -s "$work/an.json" "$work/an2.json"; then ok; else bad "anneal: $out"; fi
+out=$("$tool" smooth $L --skeleton "$ref/skeletons/modsecond.json" --alpha 0.3 -o "$work/sm.json")
+if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['mean_shape_energy']<=0.07 and s['homogeneity_index']>=0.93, s" "$out"; then ok; else bad "smooth: $out"; fi
+printf 'P2\n10 10\n1\n' > "$work/one10.pgm"; for k in $(seq 100); do printf '0 '; done >> "$work/one10.pgm"
+out=$("$tool" fix-illegal --image "$work/one10.pgm" --skeleton "$ref/skeletons/illegal_skeleton.json" -o "$work/fixed.json")
+if [[ $out == *'"illegal":0'* ]]; then ok; else bad "fix-illegal: $out"; fi
+out=$("$tool" snap-nodes $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.9 -o "$work/sn.json")
+if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['homogeneity_index']>0.9, s" "$out"; then ok; else bad "snap-nodes: $out"; fi
+out=$("$tool" snap-anneal $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.9 --iterations 2 -o "$work/sa.json")
+if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['homogeneity_index']>0.9, s" "$out"; then ok; else bad "snap-anneal: $out"; fi
+
 out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
 if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
 out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")
@@ -164,6 +179,15 @@ refuse "refine: alpha above 1" refine --image "$data/small_categories.pgm" --lab
 refuse "refine: negative minlength" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --minlength -1 -o "$o"
 refuse "refine: image of another size" refine --image "$data/composition.png" --skeleton "$m" -o "$o"
 refuse "snap-refine: no divider option" snap-refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --divider bisection -o "$o"
+refuse "anneal: unknown criterion" anneal $L --skeleton "$m" --criterion greedy -o "$o"
+refuse "anneal: unknown targets" anneal $L --skeleton "$m" --targets some -o "$o"
+refuse "anneal: alpha below 0" anneal $L --skeleton "$m" --alpha -0.5 -o "$o"
+refuse "anneal: zero delta" anneal $L --skeleton "$m" --delta 0 -o "$o"
+refuse "anneal: negative temperature" anneal $L --skeleton "$m" --temperature -1 -o "$o"
+refuse "anneal: negative iterations" anneal $L --skeleton "$m" --iterations -2 -o "$o"
+refuse "anneal: too many iterations" anneal $L --skeleton "$m" --iterations 1000000 -o "$o"
+refuse "smooth: node out of range" smooth $L --skeleton "$m" --targets "selected-nodes:$work/bad_selection.txt" -o "$o"
+refuse "fix-illegal: no criterion option" fix-illegal $L --skeleton "$m" --criterion unconditional -o "$o"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"

@@ -11,7 +11,12 @@
 #include "tool.h"
 
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/anneal.h>
+#include <phasemesh/fix_illegal_elements.h>
 #include <phasemesh/refine.h>
+#include <phasemesh/smooth.h>
+#include <phasemesh/snap_anneal.h>
+#include <phasemesh/snap_nodes.h>
 #include <phasemesh/version.h>
 
 #include <phasemesh/io/skeleton_json.h>
@@ -237,6 +242,120 @@ struct Refine_command {
   }
 };
 
+/// Reads whitespace-separated indices from a file (selections).
+inline std::vector<std::size_t> read_indices(const std::string& path) {
+  const std::vector<unsigned char> bytes = phasemesh::internal::read_file_bytes(path);
+  std::istringstream in(std::string(bytes.begin(), bytes.end()));
+  std::vector<std::size_t> indices;
+  std::string word;
+  while (in >> word) {
+    if (word.find_first_not_of("0123456789") != std::string::npos || word.size() > 12)
+      throw phasemesh::Invalid_parameter(path + ": '" + word + "' is not an index");
+    indices.push_back(std::size_t(std::stoull(word)));
+  }
+  return indices;
+}
+
+/// anneal, smooth, snap-nodes, snap-anneal and fix-illegal.
+struct Node_mover_command {
+  enum class Which { anneal, smooth, snap_nodes, snap_anneal, fix_illegal };
+  Which which;
+  Image_options image;
+  Outputs outputs{{"json", "vtu", "svg"}};
+  Picture_options picture;
+  std::string skeleton;
+  std::string targets = "all";
+  std::string criterion = "average-energy";
+  double alpha = 0.3, temperature = 0.0, delta = 1.0;
+  std::size_t iterations = 5;
+  unsigned int seed = 0;
+
+  Node_mover_command(CLI::App& app, Which w) : which(w) {
+    static const char* names[] = {"anneal", "smooth", "snap-nodes", "snap-anneal", "fix-illegal"};
+    static const char* help[] = {"random node moves kept when the energy drops (OOF2's Anneal)",
+                                 "move nodes to the average of their neighbours (OOF2's Smooth)",
+                                 "move nodes onto transition points of their segments (OOF2's Snap Nodes)",
+                                 "anneal with transition points as trial positions (OOF2 2.1's Snap Anneal)",
+                                 "move nodes of illegal elements until none is left (OOF2's Fix Illegal Elements)"};
+    auto* c = app.add_subcommand(names[int(w)], help[int(w)]);
+    image.add_to(*c, false, false);
+    c->add_option("--skeleton", skeleton, "skeleton (.json); it gives the physical size")->required();
+    if (w != Which::fix_illegal) {
+      c->add_option("--targets", targets,
+                    "all (default), non-boundary, heterogeneous:T, selected-nodes:FILE or "
+                    "selected-elements:FILE (indices)");
+      c->add_option("--criterion", criterion,
+                    "average-energy (default), unconditional, limited-average-energy or limited-unconditional");
+      c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
+    }
+    if (w == Which::anneal || w == Which::smooth)
+      c->add_option("--temperature", temperature, "T of the Metropolis rule exp(-dE/T) (default 0)");
+    if (w == Which::anneal) c->add_option("--delta", delta, "width of the Gaussian moves in pixels (default 1)");
+    if (w == Which::anneal || w == Which::smooth || w == Which::snap_anneal)
+      c->add_option("--iterations", iterations, "number of iterations (default 5)");
+    c->add_option("--seed", seed, "random seed; the same seed gives the same mesh (default 0)");
+    outputs.add_to(*c);
+    picture.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  phasemesh::Node_targets parse_targets() const {
+    const std::size_t colon = targets.find(':');
+    const std::string kind = targets.substr(0, colon), argument = colon == std::string::npos ? "" : targets.substr(colon + 1);
+    using T = phasemesh::Node_targets;
+    if (targets == "all") return T::all_nodes();
+    if (targets == "non-boundary") return T::non_boundary_nodes();
+    if (kind == "heterogeneous")
+      return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : Refine_command::threshold_of(argument, kind));
+    if (kind == "selected-nodes" && !argument.empty()) return T::selected_nodes(read_indices(argument));
+    if (kind == "selected-elements" && !argument.empty()) return T::selected_elements(read_indices(argument));
+    throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
+                                       "': use all, non-boundary, heterogeneous:T, selected-nodes:FILE or "
+                                       "selected-elements:FILE");
+  }
+
+  phasemesh::Acceptance_criterion parse_criterion() const {
+    using C = phasemesh::Acceptance_criterion;
+    if (criterion == "average-energy") return C::average_energy(alpha);
+    if (criterion == "unconditional") return C::unconditional(alpha);
+    if (criterion == "limited-average-energy") return C::limited_average_energy(alpha);
+    if (criterion == "limited-unconditional") return C::limited_unconditional(alpha);
+    throw phasemesh::Invalid_parameter("unknown --criterion '" + criterion +
+                                       "': use average-energy, unconditional, limited-average-energy or "
+                                       "limited-unconditional");
+  }
+
+  void run() {
+    const phasemesh::Svg_options svg = picture.svg();
+    outputs.check();
+    const phasemesh::Node_targets t = parse_targets();
+    const phasemesh::Acceptance_criterion c = parse_criterion();
+    Skeleton_input in = Skeleton_input::read(skeleton, image);
+    const phasemesh::Category_runs runs(in.image);
+    namespace np = phasemesh::parameters;
+    const auto parameters = np::node_targets(t)
+                                .acceptance_criterion(c)
+                                .temperature(temperature)
+                                .delta(delta)
+                                .iteration_control(phasemesh::Iteration_control::fixed(iterations))
+                                .random_seed(seed);
+    const auto start = std::chrono::steady_clock::now();
+    switch (which) {
+    case Which::anneal: phasemesh::anneal(in.mesh, runs, parameters); break;
+    case Which::smooth: phasemesh::smooth(in.mesh, runs, parameters); break;
+    case Which::snap_nodes: phasemesh::snap_nodes(in.mesh, runs, parameters); break;
+    case Which::snap_anneal: phasemesh::snap_anneal(in.mesh, runs, parameters); break;
+    case Which::fix_illegal: phasemesh::fix_illegal_elements(in.mesh, runs, np::random_seed(seed)); break;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto measures = measure(in.mesh, runs);
+    outputs.write([&](const std::string& extension, std::ostream& out) {
+      write_mesh(extension, out, in.mesh, in.image, svg);
+    });
+    std::cout << summary(in.mesh, measures, in.domain, seconds).dump() << std::endl;
+  }
+};
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -251,6 +370,9 @@ int main(int argc, char** argv) {
   Refine_command refine, snap_refine;
   refine.add_to(app, false);
   snap_refine.add_to(app, true);
+  using Which = Node_mover_command::Which;
+  Node_mover_command anneal(app, Which::anneal), smooth(app, Which::smooth), snap_nodes(app, Which::snap_nodes),
+      snap_anneal(app, Which::snap_anneal), fix_illegal(app, Which::fix_illegal);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -24,6 +24,19 @@ const ET& exact_value(const CGAL::Lazy_exact_nt<ET>& x) {
   return x.exact();
 }
 
+/// x as a number without history: for CGAL's lazy numbers a new leaf made
+/// from the exact value (so that coordinates computed from coordinates, move
+/// after move, do not grow an ever deeper lazy DAG), x itself otherwise.
+template <class NT>
+NT flattened(const NT& x) {
+  return x;
+}
+
+template <class ET>
+CGAL::Lazy_exact_nt<ET> flattened(const CGAL::Lazy_exact_nt<ET>& x) {
+  return CGAL::Lazy_exact_nt<ET>(x.exact());
+}
+
 template <class NT>
 using Exact_value_type = std::decay_t<decltype(exact_value(std::declval<NT>()))>;
 

@@ -24,3 +24,10 @@ PHASEMESH_add_named_parameter(rule_set_t, rule_set, rule_set)
 
 // Energies (phasemesh/energy.h)
 PHASEMESH_add_named_parameter(alpha_t, alpha, alpha)
+
+// Modifiers (phasemesh/anneal.h, smooth.h, snap_nodes.h, ...)
+PHASEMESH_add_named_parameter(node_targets_t, node_targets, node_targets)
+PHASEMESH_add_named_parameter(acceptance_criterion_t, acceptance_criterion, acceptance_criterion)
+PHASEMESH_add_named_parameter(iteration_control_t, iteration_control, iteration_control)
+PHASEMESH_add_named_parameter(temperature_t, temperature, temperature)
+PHASEMESH_add_named_parameter(delta_t, delta, delta)

@@ -8,6 +8,7 @@
 #include <phasemesh/exceptions.h>
 #include <phasemesh/homogeneity.h>
 #include <phasemesh/internal/element_points.h>
+#include <phasemesh/internal/exact_number.h>
 #include <phasemesh/internal/refine/rules.h>
 #include <phasemesh/legality.h>
 #include <phasemesh/skeleton.h>
@@ -363,7 +364,7 @@ private:
   }
 
   std::size_t new_node(const Point& p) {
-    points_.push_back(p);
+    points_.push_back(gt_.construct_point_2_object()(flattened(FT(p.x())), flattened(FT(p.y()))));
     return points_.size() - 1;
   }
 

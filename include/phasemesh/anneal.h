@@ -1,0 +1,49 @@
+// phasemesh/anneal.h -- Anneal: random node moves kept when the energy drops
+// (OOF2's Anneal, reference/oof2-method.md section 3.3; the paper's Table I).
+//
+//   anneal(mesh, runs, np) -> Node_move_report
+//
+// Each iteration shuffles the target nodes; each node tries one move by a
+// Gaussian step of width delta pixels in x and in y (independently), with its
+// fixed coordinates kept (edge nodes slide along their side). The acceptance
+// criterion decides on deltaE = mean E after - mean E before over the node's
+// elements; a move it refuses is still taken, when the temperature T > 0 and
+// the move is legal, with probability exp(-deltaE / T). An illegal move is
+// never taken. Iterations: a fixed number (default 5) or conditional on the
+// acceptance and energy-reduction rates, never more than the cap.
+//
+// Named parameters: node_targets (Node_targets::all_nodes()),
+// acceptance_criterion (Acceptance_criterion::average_energy(0.3)),
+// temperature (0), delta (1.0 pixel), iteration_control
+// (Iteration_control::fixed(5)), random_seed (0: the same seed gives the same
+// mesh), geom_traits. Writes f:homogeneity, f:category and f:shape_energy.
+// Throws Invalid_parameter (the mesh untouched) for parameters out of range.
+#ifndef PHASEMESH_ANNEAL_H
+#define PHASEMESH_ANNEAL_H
+
+#include <phasemesh/internal/node_mover.h>
+
+namespace phasemesh {
+
+template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
+Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
+                        const NamedParameters& np = parameters::default_values()) {
+  using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
+  const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
+  const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
+  if (!(p.delta > 0) || !std::isfinite(p.delta)) throw Invalid_parameter("delta must be a finite number > 0 (pixels)");
+  internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
+  internal::Random random(p.seed);
+  const double dx = runs.domain().pixel_width(), dy = runs.domain().pixel_height();
+  using FT = typename Kernel::FT;
+  return internal::fiddle_nodes(mover, p.targets, p.control, p.temperature, random, [&](auto v) {
+    const auto& here = mesh.point(v);
+    const FT x = here.x() + FT(p.delta * dx * random.normal());
+    const FT y = here.y() + FT(p.delta * dy * random.normal());
+    return std::vector<typename decltype(mover)::Moves>{{{v, mover.clamp(v, gt.construct_point_2_object()(x, y))}}};
+  });
+}
+
+} // namespace phasemesh
+
+#endif // PHASEMESH_ANNEAL_H

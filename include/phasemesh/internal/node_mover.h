@@ -1,0 +1,365 @@
+// phasemesh/internal/node_mover.h -- what every node mover shares: trial node
+// moves measured against a per-element cache of homogeneity and shape energy,
+// the acceptance criterion, targets and iteration control. Not documented API.
+//
+// A trial change is a set of node moves. It is evaluated by moving the nodes,
+// measuring the elements around them, and moving them back; only those
+// elements are measured, and the measurements are kept so that committing the
+// change costs nothing more. Moves keep a node's fixed coordinates (OOF2's
+// moveTo); pinned nodes and corners are never moved.
+#ifndef PHASEMESH_INTERNAL_NODE_MOVER_H
+#define PHASEMESH_INTERNAL_NODE_MOVER_H
+
+#include <phasemesh/acceptance_criteria.h>
+#include <phasemesh/category_runs.h>
+#include <phasemesh/energy.h>
+#include <phasemesh/homogeneity.h>
+#include <phasemesh/internal/element_points.h>
+#include <phasemesh/internal/exact_number.h>
+#include <phasemesh/internal/random.h>
+#include <phasemesh/legality.h>
+#include <phasemesh/named_function_parameters.h>
+#include <phasemesh/node_targets.h>
+#include <phasemesh/skeleton.h>
+
+#include <CGAL/boost/graph/iterator.h>
+#include <CGAL/number_utils.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <utility>
+#include <vector>
+
+namespace phasemesh {
+namespace internal {
+
+template <class Mesh, class GeomTraits>
+class Node_mover {
+public:
+  using Vertex = typename Mesh::Vertex_index;
+  using Face = typename Mesh::Face_index;
+  using Point = typename Mesh::Point;
+  using FT = typename GeomTraits::FT;
+  using Moves = std::vector<std::pair<Vertex, Point>>;
+
+  struct Measure {
+    bool valid = false;
+    bool illegal = false;
+    double homogeneity = 0;
+    int category = -1;
+    double shape = 0;
+  };
+
+  Node_mover(Mesh& mesh, const Category_runs& runs, const GeomTraits& gt,
+             const Acceptance_criterion& criterion)
+    : mesh_(mesh), runs_(runs), gt_(gt), criterion_(criterion), pinned_(pinned_map(mesh)),
+      mobility_(mobility_map(mesh)) {
+    criterion.check();
+    cache_.resize(mesh.num_faces() + mesh.number_of_removed_faces());
+  }
+
+  Mesh& mesh() { return mesh_; }
+  const Category_runs& runs() const { return runs_; }
+  const GeomTraits& traits() const { return gt_; }
+  const Acceptance_criterion& criterion() const { return criterion_; }
+
+  bool movable(Vertex v) const { return !get(pinned_, v) && get(mobility_, v) != Mobility::fixed; }
+
+  /// p with v's fixed coordinates kept (OOF2's moveTo), as a point
+  /// without lazy history (phasemesh/internal/exact_number.h).
+  Point clamp(Vertex v, const Point& p) const {
+    const Mobility m = get(mobility_, v);
+    const Point& here = mesh_.point(v);
+    return gt_.construct_point_2_object()(can_move_x(m) ? flattened(FT(p.x())) : here.x(),
+                                          can_move_y(m) ? flattened(FT(p.y())) : here.y());
+  }
+  /// Whether moving v to p keeps its fixed coordinates (OOF2's canMoveTo).
+  bool can_move_to(Vertex v, const Point& p) const {
+    const Mobility m = get(mobility_, v);
+    const Point& here = mesh_.point(v);
+    return (can_move_x(m) || p.x() == here.x()) && (can_move_y(m) || p.y() == here.y());
+  }
+
+  std::vector<Face> faces_around(Vertex v) const {
+    std::vector<Face> faces;
+    for (auto h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_))
+      if (!mesh_.is_border(h)) faces.push_back(mesh_.face(h));
+    return faces;
+  }
+
+  std::vector<Vertex> neighbours(Vertex v) const {
+    std::vector<Vertex> n;
+    for (auto h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_)) n.push_back(mesh_.source(h));
+    return n;
+  }
+
+  const Measure& measure(Face f) {
+    Measure& m = cache_[std::size_t(f)];
+    if (!m.valid) m = compute(f);
+    return m;
+  }
+
+  double energy(const Measure& m) const {
+    if (m.illegal) return std::numeric_limits<double>::infinity();
+    const double a = criterion_.alpha;
+    if (a == 0) return m.shape;
+    if (a == 1) return 1 - m.homogeneity;
+    return a * (1 - m.homogeneity) + (1 - a) * m.shape;
+  }
+
+  double total_energy() {
+    double total = 0;
+    for (auto f : mesh_.faces()) total += energy(measure(f));
+    return total;
+  }
+
+  std::size_t illegal_around(Vertex v) {
+    std::size_t n = 0;
+    for (Face f : faces_around(v)) n += measure(f).illegal ? 1 : 0;
+    return n;
+  }
+
+  /// Measures `moves` without keeping them.
+  Trial_change evaluate(const Moves& moves) {
+    std::vector<Face> faces;
+    for (const auto& [v, p] : moves)
+      for (Face f : faces_around(v))
+        if (std::find(faces.begin(), faces.end(), f) == faces.end()) faces.push_back(f);
+    double before = 0;
+    for (Face f : faces) before += energy(measure(f));
+    std::vector<Point> old;
+    for (const auto& [v, p] : moves) {
+      old.push_back(mesh_.point(v));
+      mesh_.point(v) = p;
+    }
+    pending_.clear();
+    Trial_change change;
+    double after = 0;
+    for (Face f : faces) {
+      const Measure m = compute(f);
+      pending_.push_back({f, m});
+      if (m.illegal) change.legal = false;
+      after += energy(m);
+      if (criterion_.limited() && !m.illegal) {
+        const Measure& b = measure(f);
+        change.after.push_back({m.homogeneity, m.shape,
+                                b.illegal ? std::optional<double>() : std::optional<double>(b.homogeneity),
+                                b.illegal ? std::optional<double>() : std::optional<double>(b.shape)});
+      }
+    }
+    for (std::size_t k = 0; k < moves.size(); ++k) mesh_.point(moves[k].first) = old[k];
+    change.delta_energy = faces.empty() ? 0.0 : (after - before) / double(faces.size());
+    pending_moves_ = moves;
+    return change;
+  }
+
+  /// Applies `moves`; their measurements are reused if `moves` was the last
+  /// change evaluated.
+  void commit(const Moves& moves) {
+    const bool measured = moves == pending_moves_;
+    for (const auto& [v, p] : moves) mesh_.point(v) = p;
+    if (measured) {
+      for (const auto& [f, m] : pending_) cache_[std::size_t(f)] = m;
+    } else {
+      for (const auto& [v, p] : moves)
+        for (Face f : faces_around(v)) cache_[std::size_t(f)].valid = false;
+    }
+  }
+
+  /// The target nodes, in mesh order (never pinned, never corners).
+  std::vector<Vertex> targets(const Node_targets& t) {
+    std::vector<Vertex> result;
+    std::vector<bool> take(mesh_.num_vertices() + mesh_.number_of_removed_vertices(), false);
+    using Kind = Node_targets::Kind;
+    switch (t.kind) {
+    case Kind::all_nodes:
+      for (auto v : mesh_.vertices()) take[std::size_t(v)] = true;
+      break;
+    case Kind::selected_nodes:
+      for (std::size_t k : t.selected) {
+        if (k >= take.size()) throw Invalid_parameter("selected node " + std::to_string(k) + " does not exist");
+        take[k] = true;
+      }
+      break;
+    case Kind::non_boundary_nodes:
+      for (auto v : mesh_.vertices()) {
+        int category = -2;
+        bool same = true;
+        for (Face f : faces_around(v)) {
+          const int c = measure_category(f);
+          if (category == -2) category = c;
+          else if (c != category) same = false;
+        }
+        take[std::size_t(v)] = same;
+      }
+      break;
+    case Kind::selected_elements:
+    case Kind::heterogeneous_elements: {
+      std::vector<bool> element(mesh_.num_faces() + mesh_.number_of_removed_faces(), t.kind == Kind::selected_elements ? false : true);
+      if (t.kind == Kind::selected_elements) {
+        for (std::size_t k : t.selected) {
+          if (k >= element.size()) throw Invalid_parameter("selected element " + std::to_string(k) + " does not exist");
+          element[k] = true;
+        }
+      } else {
+        for (auto f : mesh_.faces()) element[std::size_t(f)] = measure_homogeneity(f) < t.threshold;
+      }
+      for (auto f : mesh_.faces())
+        if (element[std::size_t(f)])
+          for (auto v : CGAL::vertices_around_face(mesh_.halfedge(f), mesh_)) take[std::size_t(v)] = true;
+      break;
+    }
+    }
+    for (auto v : mesh_.vertices())
+      if (take[std::size_t(v)] && movable(v)) result.push_back(v);
+    return result;
+  }
+
+  /// Writes every element's homogeneity and category into the face maps.
+  void store_measures() {
+    auto h = homogeneity_map(mesh_);
+    auto c = category_map(mesh_);
+    auto s = shape_energy_map(mesh_);
+    for (auto f : mesh_.faces()) {
+      Measure m = compute_full(f);
+      put(h, f, m.homogeneity);
+      put(c, f, m.category);
+      put(s, f, m.illegal ? std::numeric_limits<double>::quiet_NaN() : m.shape);
+    }
+  }
+
+private:
+  bool needs_homogeneity() const { return criterion_.alpha > 0 || criterion_.limited(); }
+  bool needs_shape() const { return criterion_.alpha < 1 || criterion_.limited(); }
+
+  Measure compute(Face f) const { return compute_with(f, needs_homogeneity(), needs_shape()); }
+  Measure compute_full(Face f) const { return compute_with(f, true, true); }
+
+  Measure compute_with(Face f, bool with_h, bool with_shape) const {
+    const auto e = element_points(f, mesh_, mesh_.points());
+    Measure m;
+    m.valid = true;
+    m.illegal = is_illegal_polygon(e.point.data(), e.size, gt_);
+    if (m.illegal) return m;
+    if (with_h) {
+      const auto h = homogeneity(e.point.data(), e.size, runs_, gt_);
+      m.homogeneity = CGAL::to_double(h.homogeneity);
+      m.category = h.category;
+    }
+    if (with_shape) m.shape = shape_energy(e.point.data(), e.size, gt_);
+    return m;
+  }
+
+  double measure_homogeneity(Face f) {
+    if (needs_homogeneity()) return measure(f).homogeneity;
+    return compute_full(f).homogeneity;
+  }
+  int measure_category(Face f) {
+    if (needs_homogeneity()) return measure(f).category;
+    return compute_full(f).category;
+  }
+
+  Mesh& mesh_;
+  const Category_runs& runs_;
+  GeomTraits gt_;
+  Acceptance_criterion criterion_;
+  typename Mesh::template Property_map<Vertex, bool> pinned_;
+  typename Mesh::template Property_map<Vertex, Mobility> mobility_;
+  std::vector<Measure> cache_;
+  std::vector<std::pair<Face, Measure>> pending_;
+  Moves pending_moves_;
+};
+
+/// The iteration loop of Anneal, Smooth and Snap Anneal: each iteration
+/// shuffles the targets and, for each, asks `trials(v)` for candidate move
+/// sets, evaluates them and lets the criterion (and, with temperature T > 0,
+/// the Metropolis rule exp(-deltaE / T) > r) decide.
+template <class Mesh, class GeomTraits, class Trials>
+Node_move_report fiddle_nodes(Node_mover<Mesh, GeomTraits>& mover, const Node_targets& targets,
+                              const Iteration_control& control, double temperature, Random& random,
+                              Trials&& trials) {
+  control.check();
+  if (!(temperature >= 0) || !std::isfinite(temperature))
+    throw Invalid_parameter("the temperature must be a finite number >= 0");
+  Node_move_report report;
+  report.energy_before = mover.total_energy();
+  std::vector<typename Mesh::Vertex_index> nodes;
+  std::size_t failures = 0;
+  for (std::size_t iteration = 0; iteration < control.cap(); ++iteration) {
+    if (iteration == 0 || targets.kind == Node_targets::Kind::heterogeneous_elements) nodes = mover.targets(targets);
+    random.shuffle(nodes);
+    const double start = mover.total_energy();
+    std::size_t accepted = 0, refused = 0;
+    double reduction = 0;
+    for (auto v : nodes) {
+      const auto candidates = trials(v);
+      if (candidates.empty()) continue;
+      std::vector<Trial_change> changes;
+      for (const auto& moves : candidates) changes.push_back(mover.evaluate(moves));
+      ++report.moves_tried;
+      std::optional<std::size_t> choice = choose_change(mover.criterion(), changes);
+      if (!choice && temperature > 0 && changes.size() == 1 && changes[0].legal &&
+          (!mover.criterion().limited() || within_limits(mover.criterion(), changes[0])) &&
+          std::exp(-changes[0].delta_energy / temperature) > random.uniform())
+        choice = 0;
+      if (choice) {
+        if (*choice + 1 != candidates.size()) mover.evaluate(candidates[*choice]); // keep its measures
+        mover.commit(candidates[*choice]);
+        ++accepted;
+        reduction -= changes[*choice].delta_energy;
+      } else {
+        ++refused;
+        const bool all_illegal =
+            std::all_of(changes.begin(), changes.end(), [](const Trial_change& c) { return !c.legal; });
+        ++(all_illegal ? report.rejected_illegal : report.rejected);
+      }
+    }
+    report.accepted += accepted;
+    ++report.iterations;
+    if (control.kind == Iteration_control::Kind::conditional) {
+      const double rate = accepted + refused ? 100.0 * double(accepted) / double(accepted + refused) : 0.0;
+      const double reduction_rate = start > 0 ? 100.0 * reduction / start : 0.0;
+      failures = control.succeeds(rate, reduction_rate) ? 0 : failures + 1;
+      if (failures > control.extra) break;
+    }
+  }
+  report.energy_after = mover.total_energy();
+  mover.store_measures();
+  return report;
+}
+
+/// The named parameters every node mover reads, resolved.
+struct Node_mover_parameters {
+  Node_targets targets;
+  Acceptance_criterion criterion;
+  Iteration_control control;
+  double temperature;
+  double delta;
+  unsigned int seed;
+};
+
+template <class NamedParameters>
+Node_mover_parameters node_mover_parameters(const NamedParameters& np) {
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  Node_mover_parameters p{
+      choose_parameter(get_parameter(np, internal_np::node_targets), Node_targets::all_nodes()),
+      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy()),
+      choose_parameter(get_parameter(np, internal_np::iteration_control), Iteration_control::fixed(5)),
+      choose_parameter(get_parameter(np, internal_np::temperature), 0.0),
+      choose_parameter(get_parameter(np, internal_np::delta), 1.0),
+      choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u)};
+  // alpha, when given, is the criterion's alpha.
+  p.criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), p.criterion.alpha);
+  p.criterion.check();
+  p.control.check();
+  return p;
+}
+
+} // namespace internal
+} // namespace phasemesh
+
+#endif // PHASEMESH_INTERNAL_NODE_MOVER_H

@@ -1,0 +1,95 @@
+// phasemesh/pin_nodes.h -- pinning nodes so that no modifier moves them
+// (OOF2's OOF.Skeleton.PinNodes, reference/oof2-method.md section 1.2).
+//
+// pin_nodes / unpin_nodes set v:pinned for the given node indices (mesh
+// order); unpin_all_nodes clears it; pin_internal_boundary_nodes pins every
+// node whose elements do not all have the same dominant category (OOF2's Pin
+// Internal Boundary Nodes; illegal elements count as category -1). Each
+// returns the number of nodes whose flag it changed. Throws
+// Invalid_parameter, changing nothing, for an index that is not a node.
+#ifndef PHASEMESH_PIN_NODES_H
+#define PHASEMESH_PIN_NODES_H
+
+#include <phasemesh/category_runs.h>
+#include <phasemesh/exceptions.h>
+#include <phasemesh/homogeneity.h>
+#include <phasemesh/skeleton.h>
+
+#include <CGAL/boost/graph/iterator.h>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace phasemesh {
+
+namespace internal {
+
+template <class Mesh>
+std::size_t set_pinned(Mesh& mesh, const std::vector<std::size_t>& nodes, bool value) {
+  std::vector<typename Mesh::Vertex_index> vertex;
+  for (auto v : mesh.vertices()) vertex.push_back(v);
+  for (std::size_t k : nodes)
+    if (k >= vertex.size())
+      throw Invalid_parameter("node " + std::to_string(k) + " does not exist (the skeleton has " +
+                              std::to_string(vertex.size()) + " nodes)");
+  auto pinned = pinned_map(mesh);
+  std::size_t changed = 0;
+  for (std::size_t k : nodes)
+    if (get(pinned, vertex[k]) != value) {
+      put(pinned, vertex[k], value);
+      ++changed;
+    }
+  return changed;
+}
+
+} // namespace internal
+
+template <class Mesh>
+std::size_t pin_nodes(Mesh& mesh, const std::vector<std::size_t>& nodes) {
+  return internal::set_pinned(mesh, nodes, true);
+}
+
+template <class Mesh>
+std::size_t unpin_nodes(Mesh& mesh, const std::vector<std::size_t>& nodes) {
+  return internal::set_pinned(mesh, nodes, false);
+}
+
+template <class Mesh>
+std::size_t unpin_all_nodes(Mesh& mesh) {
+  auto pinned = pinned_map(mesh);
+  std::size_t changed = 0;
+  for (auto v : mesh.vertices())
+    if (get(pinned, v)) {
+      put(pinned, v, false);
+      ++changed;
+    }
+  return changed;
+}
+
+template <class Mesh>
+std::size_t pin_internal_boundary_nodes(Mesh& mesh, const Category_runs& runs) {
+  std::vector<int> category(mesh.num_faces() + mesh.number_of_removed_faces(), -1);
+  for (auto f : mesh.faces()) category[std::size_t(f)] = element_homogeneity(f, mesh, runs).category;
+  auto pinned = pinned_map(mesh);
+  std::size_t changed = 0;
+  for (auto v : mesh.vertices()) {
+    int first = -2;
+    bool boundary = false;
+    for (auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) {
+      if (mesh.is_border(h)) continue;
+      const int c = category[std::size_t(mesh.face(h))];
+      if (first == -2) first = c;
+      else if (c != first) boundary = true;
+    }
+    if (boundary && !get(pinned, v)) {
+      put(pinned, v, true);
+      ++changed;
+    }
+  }
+  return changed;
+}
+
+} // namespace phasemesh
+
+#endif // PHASEMESH_PIN_NODES_H

@@ -1,0 +1,37 @@
+// phasemesh/snap_anneal.h -- Snap Anneal: Anneal whose trial positions are
+// transition points (OOF2 2.1's SnapAnneal, reference/oof2-method.md section
+// 3.6; removed from OOF2 2.3 as mostly redundant with Snap Nodes).
+//
+//   snap_anneal(mesh, runs, np) -> Node_move_report
+//
+// Each iteration shuffles the target nodes; a node's trial changes are one per
+// segment at it: the move to the transition point on that segment nearest the
+// node, if the move keeps its fixed coordinates. The acceptance criterion
+// picks the best (or none). Like OOF2 2.1, the temperature is accepted and
+// not used. Named parameters: node_targets, acceptance_criterion,
+// iteration_control (fixed 5), random_seed, geom_traits.
+#ifndef PHASEMESH_SNAP_ANNEAL_H
+#define PHASEMESH_SNAP_ANNEAL_H
+
+#include <phasemesh/snap_nodes.h>
+
+namespace phasemesh {
+
+template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
+Node_move_report snap_anneal(Mesh& mesh, const Category_runs& runs,
+                             const NamedParameters& np = parameters::default_values()) {
+  using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
+  const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
+  const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
+  internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
+  internal::Random random(p.seed);
+  return internal::fiddle_nodes(mover, p.targets, p.control, 0.0, random, [&](auto v) {
+    std::vector<typename decltype(mover)::Moves> trials;
+    for (const auto& c : internal::snap_candidates(mover, v)) trials.push_back({{v, c}});
+    return trials;
+  });
+}
+
+} // namespace phasemesh
+
+#endif // PHASEMESH_SNAP_ANNEAL_H

@@ -1,0 +1,204 @@
+// test/test_node_movers.cpp -- Anneal, Smooth, Snap Nodes, Snap Anneal, Fix
+// Illegal Elements, pinning and the acceptance criteria, against OOF2's
+// realisations (statistically) and the invariants, over Epick, Epeck and
+// Simple_cartesian<double>.
+#include "test_support.h"
+
+#include <phasemesh/acceptance_criteria.h>
+#include <phasemesh/anneal.h>
+#include <phasemesh/category_runs.h>
+#include <phasemesh/fix_illegal_elements.h>
+#include <phasemesh/io/read_image.h>
+#include <phasemesh/io/skeleton_json.h>
+#include <phasemesh/is_valid_skeleton.h>
+#include <phasemesh/pin_nodes.h>
+#include <phasemesh/skeleton_statistics.h>
+#include <phasemesh/smooth.h>
+#include <phasemesh/snap_anneal.h>
+#include <phasemesh/snap_nodes.h>
+
+#include <catch2/catch.hpp>
+
+using namespace phasemesh_test;
+namespace params = phasemesh::parameters;
+using phasemesh::Acceptance_criterion;
+using phasemesh::Category_runs;
+using phasemesh::Iteration_control;
+using phasemesh::Node_targets;
+
+namespace {
+
+Category_runs small_runs(double size) {
+  phasemesh::Image_read_options labels;
+  labels.labels = true;
+  phasemesh::Label_image image = phasemesh::read_label_image(bundled("small_categories.pgm"), labels);
+  image.set_physical_size(size, size);
+  return Category_runs(image);
+}
+
+template <class Mesh>
+Mesh load(const std::string& name) {
+  Mesh mesh;
+  phasemesh::read_skeleton_json(reference_skeleton(name), mesh);
+  return mesh;
+}
+
+/// The invariants every node mover keeps: a valid skeleton (legal elements,
+/// tiling, nodes on their sides with the right mobility), and pinned nodes
+/// and corners exactly where they were.
+template <class Mesh>
+void require_kept(const Mesh& before, const Mesh& after, const phasemesh::Domain& domain) {
+  const phasemesh::Skeleton_check check = phasemesh::check_skeleton(after, domain);
+  INFO(check.problem);
+  REQUIRE(check.valid());
+  REQUIRE(after.number_of_vertices() == before.number_of_vertices());
+  const auto pinned = phasemesh::internal::find_property_map<typename Mesh::Vertex_index, bool>(before, "v:pinned");
+  const auto mobility = phasemesh::internal::find_property_map<typename Mesh::Vertex_index, phasemesh::Mobility>(before, "v:mobility");
+  for (auto v : before.vertices()) {
+    const bool fixed = (pinned && get(*pinned, v)) || (mobility && get(*mobility, v) == phasemesh::Mobility::fixed);
+    if (fixed) CHECK(after.point(v) == before.point(v));
+    if (mobility && get(*mobility, v) == phasemesh::Mobility::x_only) CHECK(after.point(v).y() == before.point(v).y());
+    if (mobility && get(*mobility, v) == phasemesh::Mobility::y_only) CHECK(after.point(v).x() == before.point(v).x());
+  }
+}
+
+template <class Mesh>
+std::vector<typename Mesh::Point> points_of(const Mesh& m) {
+  std::vector<typename Mesh::Point> p;
+  for (auto v : m.vertices()) p.push_back(m.point(v));
+  return p;
+}
+
+} // namespace
+
+TEST_CASE("acceptance criteria follow OOF2", "[criteria]") {
+  using phasemesh::Trial_change;
+  const std::vector<Trial_change> changes{{true, 0.2, {}}, {false, -5, {}}, {true, -0.1, {}}, {true, -0.1, {}}};
+  CHECK(phasemesh::choose_change(Acceptance_criterion::average_energy(), changes) == std::size_t(2)); // ties keep the first
+  CHECK(phasemesh::choose_change(Acceptance_criterion::unconditional(), changes) == std::size_t(2));
+  const std::vector<Trial_change> worse{{true, 0.2, {}}, {true, 0.1, {}}};
+  CHECK_FALSE(phasemesh::choose_change(Acceptance_criterion::average_energy(), worse));
+  CHECK(phasemesh::choose_change(Acceptance_criterion::unconditional(), worse) == std::size_t(1));
+  const std::vector<Trial_change> zero{{true, 0.0, {}}};
+  CHECK_FALSE(phasemesh::choose_change(Acceptance_criterion::average_energy(), zero)); // strict
+  // Limited: an element after must meet the limits unless it did not get worse.
+  const Trial_change bad_new{true, -0.5, {{0.5, 0.1, std::nullopt, std::nullopt}}};
+  const Trial_change bad_but_better{true, -0.2, {{0.5, 0.1, 0.4, 0.2}}};
+  const Trial_change good{true, -0.1, {{0.95, 0.1, 0.5, 0.5}}};
+  const std::vector<Trial_change> limited{bad_new, bad_but_better, good};
+  CHECK(phasemesh::choose_change(Acceptance_criterion::limited_average_energy(), limited) == std::size_t(1));
+  CHECK_THROWS_AS(Acceptance_criterion::average_energy(1.5).check(), phasemesh::Invalid_parameter);
+}
+
+TEMPLATE_TEST_CASE("anneal from modbase reaches OOF2's homogeneity", "[anneal][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  const Mesh before = load<Mesh>("modbase");
+  auto run = [&](unsigned seed) {
+    Mesh mesh = before;
+    const auto report = phasemesh::anneal(mesh, runs,
+                                          params::acceptance_criterion(Acceptance_criterion::average_energy(0.6))
+                                              .delta(1.0)
+                                              .iteration_control(Iteration_control::fixed(5))
+                                              .random_seed(seed));
+    require_kept(before, mesh, runs.domain());
+    CHECK(report.iterations == 5);
+    CHECK(report.energy_after < report.energy_before);
+    CHECK(report.accepted > 0);
+    return mesh;
+  };
+  const Mesh a = run(1), b = run(1);
+  CHECK(points_of(a) == points_of(b)); // the same seed gives the same mesh
+  const double index = phasemesh::skeleton_statistics(a, runs).homogeneity_index;
+  INFO("homogeneity index " << index << " (OOF2's realisation: 0.8322)");
+  CHECK(index >= 0.83);
+}
+
+TEMPLATE_TEST_CASE("smooth from modsecond reaches OOF2's shape energy", "[smooth][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  const Mesh before = load<Mesh>("modsecond");
+  Mesh mesh = before;
+  phasemesh::smooth(mesh, runs,
+                    params::acceptance_criterion(Acceptance_criterion::average_energy(0.3))
+                        .iteration_control(Iteration_control::fixed(5)));
+  require_kept(before, mesh, runs.domain());
+  const auto s = phasemesh::skeleton_statistics(mesh, runs);
+  INFO("mean shape energy " << s.mean_shape_energy << ", index " << s.homogeneity_index
+                            << " (OOF2: 0.0639, 0.9393)");
+  CHECK(s.mean_shape_energy <= 0.07);
+  CHECK(s.homogeneity_index >= 0.93);
+}
+
+TEMPLATE_TEST_CASE("fix_illegal_elements leaves no illegal element", "[fix_illegal][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  phasemesh::Label_image one(10, 10);
+  one.set_physical_size(1, 1);
+  const Category_runs runs(one);
+  Mesh mesh = load<Mesh>("illegal_skeleton");
+  const Mesh before = mesh;
+  const auto report = phasemesh::fix_illegal_elements(mesh, runs);
+  CHECK(report.illegal_before == 3);
+  CHECK(report.remaining == 0);
+  CHECK(phasemesh::number_of_illegal_elements(mesh) == 0);
+  require_kept(before, mesh, runs.domain());
+}
+
+TEMPLATE_TEST_CASE("snap nodes and snap anneal move nodes onto transition points", "[snap][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  const Mesh before = load<Mesh>("modbase");
+  const double index_before = phasemesh::skeleton_statistics(before, runs).homogeneity_index;
+  Mesh snapped = before;
+  const auto report = phasemesh::snap_nodes(snapped, runs, params::acceptance_criterion(Acceptance_criterion::average_energy(0.9)).random_seed(3));
+  require_kept(before, snapped, runs.domain());
+  CHECK(report.accepted > 0);
+  CHECK(phasemesh::skeleton_statistics(snapped, runs).homogeneity_index > index_before);
+  Mesh again = before;
+  phasemesh::snap_nodes(again, runs, params::acceptance_criterion(Acceptance_criterion::average_energy(0.9)).random_seed(3));
+  CHECK(points_of(again) == points_of(snapped));
+
+  Mesh annealed = before;
+  const auto r2 = phasemesh::snap_anneal(annealed, runs,
+                                         params::acceptance_criterion(Acceptance_criterion::average_energy(0.9))
+                                             .iteration_control(Iteration_control::fixed(2)));
+  require_kept(before, annealed, runs.domain());
+  CHECK(r2.accepted > 0);
+  CHECK(phasemesh::skeleton_statistics(annealed, runs).homogeneity_index > index_before);
+}
+
+TEMPLATE_TEST_CASE("pinned nodes never move; targets; conditional iterations", "[pin][anneal]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  Mesh mesh = load<Mesh>("modbase");
+  const std::size_t pinned = phasemesh::pin_internal_boundary_nodes(mesh, runs);
+  CHECK(pinned > 0);
+  CHECK(pinned < mesh.number_of_vertices());
+  const Mesh before = mesh;
+  phasemesh::anneal(mesh, runs, params::acceptance_criterion(Acceptance_criterion::unconditional(0.5)).delta(2.0).random_seed(9));
+  require_kept(before, mesh, runs.domain()); // unconditional moves nearly every free node
+  CHECK(points_of(mesh) != points_of(before));
+  CHECK(phasemesh::unpin_all_nodes(mesh) == pinned);
+  CHECK_THROWS_AS(phasemesh::pin_nodes(mesh, {100000}), phasemesh::Invalid_parameter);
+  CHECK(phasemesh::pin_nodes(mesh, {10, 11}) == 2);
+
+  // Only the nodes of the selected element move.
+  Mesh selected = load<Mesh>("modbase");
+  const Mesh selected_before = selected;
+  phasemesh::anneal(selected, runs, params::node_targets(Node_targets::selected_elements({20}))
+                                        .acceptance_criterion(Acceptance_criterion::unconditional(0.5)));
+  std::size_t moved = 0;
+  for (auto v : selected.vertices()) moved += selected.point(v) != selected_before.point(v);
+  CHECK(moved > 0);
+  CHECK(moved <= 4);
+
+  // Conditional iteration stops when the acceptance rate falls below 7 %.
+  Mesh conditional = load<Mesh>("modbase");
+  const auto report = phasemesh::anneal(conditional, runs, params::iteration_control(Iteration_control::conditional()).alpha(0.6));
+  CHECK(report.iterations >= 1);
+  CHECK(report.iterations < 100);
+  CHECK_THROWS_AS(phasemesh::anneal(conditional, runs, params::delta(-1.0)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::anneal(conditional, runs, params::temperature(-1.0)), phasemesh::Invalid_parameter);
+}
