@@ -202,3 +202,20 @@ TEMPLATE_TEST_CASE("pinned nodes never move; targets; conditional iterations", "
   CHECK_THROWS_AS(phasemesh::anneal(conditional, runs, params::delta(-1.0)), phasemesh::Invalid_parameter);
   CHECK_THROWS_AS(phasemesh::anneal(conditional, runs, params::temperature(-1.0)), phasemesh::Invalid_parameter);
 }
+
+TEMPLATE_TEST_CASE("snap_nodes from modbase ends with a higher index than anneal", "[snap][anneal][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  for (unsigned seed : {0u, 1u}) {
+    INFO("seed " << seed);
+    const auto criterion = params::acceptance_criterion(Acceptance_criterion::average_energy(0.6)).random_seed(seed);
+    Mesh snapped = load<Mesh>("modbase"), annealed = load<Mesh>("modbase");
+    phasemesh::snap_nodes(snapped, runs, criterion);
+    phasemesh::anneal(annealed, runs, criterion.delta(1.0).iteration_control(Iteration_control::fixed(5)));
+    const double s = phasemesh::skeleton_statistics(snapped, runs).homogeneity_index;
+    const double a = phasemesh::skeleton_statistics(annealed, runs).homogeneity_index;
+    INFO("snap nodes " << s << ", anneal " << a);
+    CHECK(s > a);
+  }
+}
