@@ -139,6 +139,20 @@ struct Stats_command {
   }
 };
 
+/// Reads whitespace-separated indices from a file (selections).
+inline std::vector<std::size_t> read_indices(const std::string& path) {
+  const std::vector<unsigned char> bytes = phasemesh::internal::read_file_bytes(path);
+  std::istringstream in(std::string(bytes.begin(), bytes.end()));
+  std::vector<std::size_t> indices;
+  std::string word;
+  while (in >> word) {
+    if (word.find_first_not_of("0123456789") != std::string::npos || word.size() > 12)
+      throw phasemesh::Invalid_parameter(path + ": '" + word + "' is not an index");
+    indices.push_back(std::size_t(std::stoull(word)));
+  }
+  return indices;
+}
+
 /// refine and snap-refine.
 struct Refine_command {
   Image_options image;
@@ -195,18 +209,7 @@ struct Refine_command {
     if (kind == "badly-shaped") return T::badly_shaped_elements(colon == std::string::npos ? 5.0 : threshold_of(argument, kind));
     if (kind == "heterogeneous-segments")
       return T::heterogeneous_segments(colon == std::string::npos ? 0.9 : threshold_of(argument, kind));
-    if (kind == "selected" && !argument.empty()) {
-      const std::vector<unsigned char> bytes = phasemesh::internal::read_file_bytes(argument);
-      std::istringstream in(std::string(bytes.begin(), bytes.end()));
-      std::vector<std::size_t> faces;
-      std::string word;
-      while (in >> word) {
-        if (word.find_first_not_of("0123456789") != std::string::npos || word.size() > 12)
-          throw phasemesh::Invalid_parameter(argument + ": '" + word + "' is not an element index");
-        faces.push_back(std::size_t(std::stoull(word)));
-      }
-      return T::selected_elements(faces);
-    }
+    if (kind == "selected" && !argument.empty()) return T::selected_elements(read_indices(argument));
     throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
                                        "': use heterogeneous:T, all, badly-shaped:T, "
                                        "heterogeneous-segments:T or selected:FILE");
@@ -241,20 +244,6 @@ struct Refine_command {
     std::cout << summary(in.mesh, measures, in.domain, seconds).dump() << std::endl;
   }
 };
-
-/// Reads whitespace-separated indices from a file (selections).
-inline std::vector<std::size_t> read_indices(const std::string& path) {
-  const std::vector<unsigned char> bytes = phasemesh::internal::read_file_bytes(path);
-  std::istringstream in(std::string(bytes.begin(), bytes.end()));
-  std::vector<std::size_t> indices;
-  std::string word;
-  while (in >> word) {
-    if (word.find_first_not_of("0123456789") != std::string::npos || word.size() > 12)
-      throw phasemesh::Invalid_parameter(path + ": '" + word + "' is not an index");
-    indices.push_back(std::size_t(std::stoull(word)));
-  }
-  return indices;
-}
 
 /// anneal, smooth, snap-nodes, snap-anneal and fix-illegal.
 struct Node_mover_command {

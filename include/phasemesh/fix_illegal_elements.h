@@ -35,10 +35,10 @@ template <class Mesh, class NamedParameters = parameters::Default_named_paramete
 Fix_illegal_report fix_illegal_elements(Mesh& mesh, const Category_runs& runs,
                                         const NamedParameters& np = parameters::default_values()) {
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
-  using FT = typename Kernel::FT;
   using Face = typename Mesh::Face_index;
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
-  const unsigned int seed = parameters::choose_parameter(parameters::get_parameter(np, CGAL::internal_np::random_seed), 0u);
+  const auto seed = static_cast<unsigned int>(
+      parameters::choose_parameter(parameters::get_parameter(np, CGAL::internal_np::random_seed), 0u));
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, Acceptance_criterion::unconditional(0.0));
   internal::Random random(seed);
   auto illegal = [&] {
@@ -61,14 +61,7 @@ Fix_illegal_report fix_illegal_elements(Mesh& mesh, const Category_runs& runs,
       random.shuffle(nodes);
       for (auto v : nodes) {
         if (!mover.movable(v)) continue;
-        FT x(0), y(0);
-        const auto around = mover.neighbours(v);
-        for (auto n : around) {
-          x += mesh.point(n).x();
-          y += mesh.point(n).y();
-        }
-        const FT count(double(around.size()));
-        const typename decltype(mover)::Moves move{{v, mover.clamp(v, gt.construct_point_2_object()(x / count, y / count))}};
+        const typename decltype(mover)::Moves move{{v, mover.neighbour_average(v)}};
         const std::size_t before = mover.illegal_around(v);
         const auto old = mesh.point(v);
         mover.commit(move);

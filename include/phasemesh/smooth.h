@@ -19,21 +19,12 @@ template <class Mesh, class NamedParameters = parameters::Default_named_paramete
 Node_move_report smooth(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
-  using FT = typename Kernel::FT;
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
   const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
   internal::Random random(p.seed);
   return internal::fiddle_nodes(mover, p.targets, p.control, p.temperature, random, [&](auto v) {
-    FT x(0), y(0);
-    const auto around = mover.neighbours(v);
-    for (auto n : around) {
-      x += mesh.point(n).x();
-      y += mesh.point(n).y();
-    }
-    const FT count(double(around.size()));
-    return std::vector<typename decltype(mover)::Moves>{
-        {{v, mover.clamp(v, gt.construct_point_2_object()(x / count, y / count))}}};
+    return std::vector<typename decltype(mover)::Moves>{{{v, mover.neighbour_average(v)}}};
   });
 }
 

@@ -90,6 +90,19 @@ public:
     return faces;
   }
 
+  /// The average of v's segment neighbours, with v's fixed coordinates kept
+  /// (the trial position of Smooth and Fix Illegal Elements).
+  Point neighbour_average(Vertex v) const {
+    FT x(0), y(0);
+    const std::vector<Vertex> around = neighbours(v);
+    for (Vertex n : around) {
+      x += mesh_.point(n).x();
+      y += mesh_.point(n).y();
+    }
+    const FT count(double(around.size()));
+    return clamp(v, gt_.construct_point_2_object()(x / count, y / count));
+  }
+
   std::vector<Vertex> neighbours(Vertex v) const {
     std::vector<Vertex> n;
     for (auto h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_)) n.push_back(mesh_.source(h));
@@ -351,7 +364,7 @@ Node_mover_parameters node_mover_parameters(const NamedParameters& np) {
       choose_parameter(get_parameter(np, internal_np::iteration_control), Iteration_control::fixed(5)),
       choose_parameter(get_parameter(np, internal_np::temperature), 0.0),
       choose_parameter(get_parameter(np, internal_np::delta), 1.0),
-      choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u)};
+      static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u))};
   // alpha, when given, is the criterion's alpha.
   p.criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), p.criterion.alpha);
   p.criterion.check();
