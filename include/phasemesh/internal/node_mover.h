@@ -110,6 +110,7 @@ public:
   }
 
   const Measure& measure(Face f) {
+    if (std::size_t(f) >= cache_.size()) cache_.resize(std::size_t(f) + 1);
     Measure& m = cache_[std::size_t(f)];
     if (!m.valid) m = compute(f);
     return m;
@@ -229,6 +230,29 @@ public:
     for (auto v : mesh_.vertices())
       if (take[std::size_t(v)] && movable(v)) result.push_back(v);
     return result;
+  }
+
+  /// The measure of a polygon that is not (yet) an element.
+  Measure measure_polygon(const std::vector<Point>& corners) const {
+    Measure m;
+    m.valid = true;
+    m.illegal = is_illegal_polygon(corners.data(), corners.size(), gt_);
+    if (m.illegal) return m;
+    if (needs_homogeneity()) {
+      const auto h = homogeneity(corners.data(), corners.size(), runs_, gt_);
+      m.homogeneity = CGAL::to_double(h.homogeneity);
+      m.category = h.category;
+    }
+    if (needs_shape()) m.shape = shape_energy(corners.data(), corners.size(), gt_);
+    return m;
+  }
+
+  /// The dominant category of f (computed if the energy does not need it).
+  int category_of(Face f) { return measure_category(f); }
+  /// Forgets f's measure (after a topology change).
+  void forget(Face f) {
+    if (std::size_t(f) >= cache_.size()) cache_.resize(std::size_t(f) + 1);
+    cache_[std::size_t(f)].valid = false;
   }
 
   /// Writes every element's homogeneity and category into the face maps.

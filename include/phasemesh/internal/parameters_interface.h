@@ -31,3 +31,5 @@ PHASEMESH_add_named_parameter(acceptance_criterion_t, acceptance_criterion, acce
 PHASEMESH_add_named_parameter(iteration_control_t, iteration_control, iteration_control)
 PHASEMESH_add_named_parameter(temperature_t, temperature, temperature)
 PHASEMESH_add_named_parameter(delta_t, delta, delta)
+PHASEMESH_add_named_parameter(element_targets_t, element_targets, element_targets)
+PHASEMESH_add_named_parameter(split_method_t, split_method, split_method)

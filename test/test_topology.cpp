@@ -1,0 +1,52 @@
+// test/test_topology.cpp -- the topology modifiers: Split Quads (OOF2 CHK5),
+// over Epick, Epeck and Simple_cartesian<double>.
+#include "test_support.h"
+
+#include <phasemesh/category_runs.h>
+#include <phasemesh/io/read_image.h>
+#include <phasemesh/io/skeleton_json.h>
+#include <phasemesh/is_valid_skeleton.h>
+#include <phasemesh/skeleton_statistics.h>
+#include <phasemesh/split_quads.h>
+
+#include <catch2/catch.hpp>
+
+using namespace phasemesh_test;
+namespace params = phasemesh::parameters;
+
+namespace {
+
+phasemesh::Category_runs small_runs(double size) {
+  phasemesh::Image_read_options labels;
+  labels.labels = true;
+  phasemesh::Label_image image = phasemesh::read_label_image(bundled("small_categories.pgm"), labels);
+  image.set_physical_size(size, size);
+  return phasemesh::Category_runs(image);
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("CHK5: geographic split quads is OOF2's splitquads", "[split_quads][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Category_runs runs = small_runs(20);
+  Mesh mesh;
+  phasemesh::read_skeleton_json(reference_skeleton("modbase"), mesh);
+  const auto report = phasemesh::split_quads(
+      mesh, runs, params::acceptance_criterion(phasemesh::Acceptance_criterion::average_energy(0.9)));
+  const phasemesh::Skeleton_check check = phasemesh::check_skeleton(mesh, runs.domain());
+  INFO(check.problem);
+  REQUIRE(check.valid());
+  CHECK(report.accepted == 5);
+  CHECK(mesh.number_of_faces() == 69);
+  CHECK(mesh.number_of_vertices() == 81);
+  CHECK(element_keys(mesh) == element_keys(read_json(reference_skeleton("splitquads"))));
+
+  // Trial and error tries both diagonals of every quad: at least the same splits.
+  Mesh trial;
+  phasemesh::read_skeleton_json(reference_skeleton("modbase"), trial);
+  const auto r2 = phasemesh::split_quads(trial, runs, params::alpha(0.9).split_method(phasemesh::Split_method::trial_and_error));
+  REQUIRE(phasemesh::is_valid_skeleton(trial, runs.domain()));
+  CHECK(r2.accepted >= 5);
+  CHECK(r2.candidates == 64);
+}
