@@ -7,7 +7,9 @@
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/skeleton_statistics.h>
+#include <phasemesh/merge_triangles.h>
 #include <phasemesh/split_quads.h>
+#include <phasemesh/swap_edges.h>
 
 #include <catch2/catch.hpp>
 
@@ -49,4 +51,45 @@ TEMPLATE_TEST_CASE("CHK5: geographic split quads is OOF2's splitquads", "[split_
   REQUIRE(phasemesh::is_valid_skeleton(trial, runs.domain()));
   CHECK(r2.accepted >= 5);
   CHECK(r2.candidates == 64);
+}
+
+namespace {
+
+template <class Mesh>
+double mean_energy(const Mesh& mesh, const phasemesh::Category_runs& runs, double alpha) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto& m : phasemesh::measure_elements(mesh, runs)) {
+    if (m.illegal) continue;
+    sum += alpha * (1 - m.homogeneity) + (1 - alpha) * m.shape_energy;
+    ++n;
+  }
+  return sum / double(n);
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("merge triangles and swap edges on modsecond match or beat OOF2", "[merge_triangles][swap_edges][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Category_runs runs = small_runs(20);
+  const auto criterion = params::acceptance_criterion(phasemesh::Acceptance_criterion::average_energy(0.3));
+  for (const std::string name : {"mergetriangles", "swapedges"}) {
+    INFO(name);
+    Mesh mesh;
+    phasemesh::read_skeleton_json(reference_skeleton("modsecond"), mesh);
+    const double before = mean_energy(mesh, runs, 0.3);
+    const auto report = name == "mergetriangles" ? phasemesh::merge_triangles(mesh, runs, criterion.random_seed(5))
+                                                 : phasemesh::swap_edges(mesh, runs, criterion.random_seed(5));
+    const phasemesh::Skeleton_check check = phasemesh::check_skeleton(mesh, runs.domain());
+    INFO(check.problem);
+    REQUIRE(check.valid());
+    CHECK(report.accepted > 0);
+    Mesh oof2;
+    phasemesh::read_skeleton_json(reference_skeleton(name), oof2);
+    const double ours = mean_energy(mesh, runs, 0.3), theirs = mean_energy(oof2, runs, 0.3);
+    INFO("mean E (alpha 0.3): before " << before << ", phasemesh " << ours << ", OOF2 " << theirs);
+    CHECK(ours <= theirs);
+    CHECK(phasemesh::number_of_illegal_elements(mesh) == 0);
+  }
 }
