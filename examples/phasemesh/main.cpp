@@ -17,6 +17,9 @@
 #include <phasemesh/smooth.h>
 #include <phasemesh/snap_anneal.h>
 #include <phasemesh/snap_nodes.h>
+#include <phasemesh/merge_triangles.h>
+#include <phasemesh/split_quads.h>
+#include <phasemesh/swap_edges.h>
 #include <phasemesh/version.h>
 
 #include <phasemesh/io/skeleton_json.h>
@@ -245,6 +248,18 @@ struct Refine_command {
   }
 };
 
+/// The --criterion option of the modifiers.
+inline phasemesh::Acceptance_criterion parse_acceptance_criterion(const std::string& criterion, double alpha) {
+  using C = phasemesh::Acceptance_criterion;
+  if (criterion == "average-energy") return C::average_energy(alpha);
+  if (criterion == "unconditional") return C::unconditional(alpha);
+  if (criterion == "limited-average-energy") return C::limited_average_energy(alpha);
+  if (criterion == "limited-unconditional") return C::limited_unconditional(alpha);
+  throw phasemesh::Invalid_parameter("unknown --criterion '" + criterion +
+                                     "': use average-energy, unconditional, limited-average-energy or "
+                                     "limited-unconditional");
+}
+
 /// anneal, smooth, snap-nodes, snap-anneal and fix-illegal.
 struct Node_mover_command {
   enum class Which { anneal, smooth, snap_nodes, snap_anneal, fix_illegal };
@@ -303,22 +318,12 @@ struct Node_mover_command {
                                        "selected-elements:FILE");
   }
 
-  phasemesh::Acceptance_criterion parse_criterion() const {
-    using C = phasemesh::Acceptance_criterion;
-    if (criterion == "average-energy") return C::average_energy(alpha);
-    if (criterion == "unconditional") return C::unconditional(alpha);
-    if (criterion == "limited-average-energy") return C::limited_average_energy(alpha);
-    if (criterion == "limited-unconditional") return C::limited_unconditional(alpha);
-    throw phasemesh::Invalid_parameter("unknown --criterion '" + criterion +
-                                       "': use average-energy, unconditional, limited-average-energy or "
-                                       "limited-unconditional");
-  }
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
     outputs.check();
     const phasemesh::Node_targets t = parse_targets();
-    const phasemesh::Acceptance_criterion c = parse_criterion();
+    const phasemesh::Acceptance_criterion c = parse_acceptance_criterion(criterion, alpha);
     Skeleton_input in = Skeleton_input::read(skeleton, image);
     const phasemesh::Category_runs runs(in.image);
     namespace np = phasemesh::parameters;
@@ -335,6 +340,78 @@ struct Node_mover_command {
     case Which::snap_nodes: phasemesh::snap_nodes(in.mesh, runs, parameters); break;
     case Which::snap_anneal: phasemesh::snap_anneal(in.mesh, runs, parameters); break;
     case Which::fix_illegal: phasemesh::fix_illegal_elements(in.mesh, runs, np::random_seed(seed)); break;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto measures = measure(in.mesh, runs);
+    outputs.write([&](const std::string& extension, std::ostream& out) {
+      write_mesh(extension, out, in.mesh, in.image, svg);
+    });
+    std::cout << summary(in.mesh, measures, in.domain, seconds).dump() << std::endl;
+  }
+};
+
+/// split-quads, merge-triangles and swap-edges.
+struct Topology_command {
+  enum class Which { split_quads, merge_triangles, swap_edges };
+  Which which;
+  Image_options image;
+  Outputs outputs{{"json", "vtu", "svg"}};
+  Picture_options picture;
+  std::string skeleton, targets = "all", criterion = "average-energy", method = "geographic";
+  double alpha = 0.3;
+  unsigned int seed = 0;
+
+  Topology_command(CLI::App& app, Which w) : which(w) {
+    static const char* names[] = {"split-quads", "merge-triangles", "swap-edges"};
+    static const char* help[] = {"cut quads into two triangles (OOF2's Split Quads)",
+                                 "join pairs of triangles of one phase into quads (OOF2's Merge Triangles)",
+                                 "re-cut pairs of adjacent elements (OOF2's Swap Edges)"};
+    auto* c = app.add_subcommand(names[int(w)], help[int(w)]);
+    image.add_to(*c, false, false);
+    c->add_option("--skeleton", skeleton, "skeleton (.json); it gives the physical size")->required();
+    c->add_option("--targets", targets, "all (default), heterogeneous:T, badly-shaped:T or selected:FILE");
+    c->add_option("--criterion", criterion,
+                  "average-energy (default), unconditional, limited-average-energy or limited-unconditional");
+    c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
+    if (w == Which::split_quads) c->add_option("--method", method, "geographic (default) or trial-and-error");
+    else c->add_option("--seed", seed, "random seed; the same seed gives the same mesh (default 0)");
+    outputs.add_to(*c);
+    picture.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  phasemesh::Element_targets parse_targets() const {
+    const std::size_t colon = targets.find(':');
+    const std::string kind = targets.substr(0, colon), argument = colon == std::string::npos ? "" : targets.substr(colon + 1);
+    using T = phasemesh::Element_targets;
+    if (targets == "all") return T::all_elements();
+    if (kind == "heterogeneous")
+      return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : Refine_command::threshold_of(argument, kind));
+    if (kind == "badly-shaped")
+      return T::badly_shaped_elements(colon == std::string::npos ? 0.4 : Refine_command::threshold_of(argument, kind));
+    if (kind == "selected" && !argument.empty()) return T::selected_elements(read_indices(argument));
+    throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
+                                       "': use all, heterogeneous:T, badly-shaped:T or selected:FILE");
+  }
+
+  void run() {
+    const phasemesh::Svg_options svg = picture.svg();
+    outputs.check();
+    const phasemesh::Element_targets t = parse_targets();
+    const phasemesh::Acceptance_criterion c = parse_acceptance_criterion(criterion, alpha);
+    phasemesh::Split_method m = phasemesh::Split_method::geographic;
+    if (method == "trial-and-error") m = phasemesh::Split_method::trial_and_error;
+    else if (method != "geographic")
+      throw phasemesh::Invalid_parameter("unknown --method '" + method + "': use geographic or trial-and-error");
+    Skeleton_input in = Skeleton_input::read(skeleton, image);
+    const phasemesh::Category_runs runs(in.image);
+    namespace np = phasemesh::parameters;
+    const auto parameters = np::element_targets(t).acceptance_criterion(c).split_method(m).random_seed(seed);
+    const auto start = std::chrono::steady_clock::now();
+    switch (which) {
+    case Which::split_quads: phasemesh::split_quads(in.mesh, runs, parameters); break;
+    case Which::merge_triangles: phasemesh::merge_triangles(in.mesh, runs, parameters); break;
+    case Which::swap_edges: phasemesh::swap_edges(in.mesh, runs, parameters); break;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto measures = measure(in.mesh, runs);
@@ -362,6 +439,9 @@ int main(int argc, char** argv) {
   using Which = Node_mover_command::Which;
   Node_mover_command anneal(app, Which::anneal), smooth(app, Which::smooth), snap_nodes(app, Which::snap_nodes),
       snap_anneal(app, Which::snap_anneal), fix_illegal(app, Which::fix_illegal);
+  using Topology = Topology_command::Which;
+  Topology_command split_quads(app, Topology::split_quads), merge_triangles(app, Topology::merge_triangles),
+      swap_edges(app, Topology::swap_edges);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
