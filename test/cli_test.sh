@@ -102,6 +102,14 @@ if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['homogenei
 out=$("$tool" snap-anneal $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.9 --iterations 2 -o "$work/sa.json")
 if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['homogeneity_index']>0.9, s" "$out"; then ok; else bad "snap-anneal: $out"; fi
 
+# topology modifiers
+out=$("$tool" split-quads $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.9 -o "$work/sq.json")
+if same_geometry "$work/sq.json" "$ref/skeletons/splitquads.json"; then ok; else bad "split-quads = splitquads: $out"; fi
+for cmd in merge-triangles swap-edges; do
+  out=$("$tool" $cmd $L --skeleton "$ref/skeletons/modsecond.json" --seed 2 -o "$work/$cmd.json")
+  if [[ $out == *'"illegal":0'* ]]; then ok; else bad "$cmd: $out"; fi
+done
+
 out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
 if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
 out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")
@@ -188,6 +196,9 @@ refuse "anneal: negative iterations" anneal $L --skeleton "$m" --iterations -2 -
 refuse "anneal: too many iterations" anneal $L --skeleton "$m" --iterations 1000000 -o "$o"
 refuse "smooth: node out of range" smooth $L --skeleton "$m" --targets "selected-nodes:$work/bad_selection.txt" -o "$o"
 refuse "fix-illegal: no criterion option" fix-illegal $L --skeleton "$m" --criterion unconditional -o "$o"
+refuse "split-quads: unknown method" split-quads $L --skeleton "$m" --method guess -o "$o"
+refuse "swap-edges: unknown targets" swap-edges $L --skeleton "$m" --targets most -o "$o"
+refuse "merge-triangles: alpha nan" merge-triangles $L --skeleton "$m" --alpha nan -o "$o"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"
