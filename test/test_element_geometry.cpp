@@ -38,14 +38,6 @@ void check_close(const FT& value, double expected, double tolerance) {
   CHECK(std::abs(CGAL::to_double(value) - expected) <= tolerance * (std::max)(1.0, std::abs(expected)));
 }
 
-Label_image small_labels(double width, double height) {
-  phasemesh::Image_read_options labels;
-  labels.labels = true;
-  Label_image image = phasemesh::read_label_image(bundled("small_categories.pgm"), labels);
-  image.set_physical_size(width, height);
-  return image;
-}
-
 struct Csv_row {
   double area;
   bool illegal;
@@ -142,7 +134,7 @@ TEMPLATE_TEST_CASE("CHK2: the derived per-element tables of OOF2's skeletons", "
                                       one.set_physical_size(1, 1);
                                       return one;
                                     }()
-                                  : small_labels(info.domain.width, info.domain.height);
+                                  : small_label_image(info.domain.width);
     const Category_runs runs(image);
     const std::vector<Csv_row> expected = read_derived(name);
     const std::vector<phasemesh::Element_measure> measured = phasemesh::measure_elements(mesh, runs);
@@ -180,7 +172,7 @@ TEMPLATE_TEST_CASE("CHK2: the derived per-element tables of OOF2's skeletons", "
   // OOF2's CHK2 figures for modbase.
   Mesh modbase;
   phasemesh::read_skeleton_json(reference_skeleton("modbase"), modbase);
-  const Category_runs runs(small_labels(20, 20));
+  const Category_runs runs(small_label_image(20));
   const auto s = phasemesh::skeleton_statistics(modbase, runs);
   CHECK(std::abs(s.homogeneity_index - 0.8171805556) < 1e-9);
   CHECK(s.below_0_9 == 28);
@@ -267,7 +259,7 @@ TEMPLATE_TEST_CASE("category areas equal brute-force clipping on random elements
 TEMPLATE_TEST_CASE("Category_runs from the archetype equals Category_runs from a Label_image",
                    "[areas][archetype]", PHASEMESH_TEST_KERNELS) {
   using Point = typename TestType::Point_2;
-  Label_image image = small_labels(20, 20);
+  Label_image image = small_label_image(20);
   const Image_sampling_archetype archetype(image);
   const Category_runs a(archetype), b(image);
   REQUIRE(a.number_of_runs() == b.number_of_runs());
@@ -401,7 +393,7 @@ TEMPLATE_TEST_CASE("OOF2's worked transition-point examples on modbase", "[trans
                    PHASEMESH_TEST_KERNELS) {
   using Point = typename TestType::Point_2;
   const TestType gt;
-  const Category_runs runs(small_labels(20, 20));
+  const Category_runs runs(small_label_image(20));
   // reference/oof2-refinement-rules.md 10.11: directed edge, fractions of its
   // transition points at minlength 0.1 and 2.0 pixels.
   struct Example {

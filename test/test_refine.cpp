@@ -20,14 +20,6 @@ using phasemesh::Refinement_targets;
 
 namespace {
 
-phasemesh::Label_image small_label_image(double size) {
-  phasemesh::Image_read_options labels;
-  labels.labels = true;
-  phasemesh::Label_image image = phasemesh::read_label_image(bundled("small_categories.pgm"), labels);
-  image.set_physical_size(size, size);
-  return image;
-}
-
 template <class Mesh>
 void require_valid(const Mesh& mesh, const phasemesh::Domain& domain) {
   const phasemesh::Skeleton_check check = phasemesh::check_skeleton(mesh, domain);

@@ -4,6 +4,7 @@
 #ifndef PHASEMESH_TEST_SUPPORT_H
 #define PHASEMESH_TEST_SUPPORT_H
 
+#include <phasemesh/io/read_image.h>
 #include <phasemesh/label_image.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -34,6 +35,16 @@ inline std::string test_data(const std::string& name) { return PHASEMESH_TEST_DA
 inline std::string bundled(const std::string& name) { return PHASEMESH_DATA_DIR "/" + name; }
 inline std::string reference_skeleton(const std::string& name) {
   return test_data("oof2-reference/skeletons/" + name + ".json");
+}
+
+/// small.ppm with OOF2's category numbering (small_categories.pgm read with
+/// labels) at a physical size of size x size, as OOF2's skeleton tests use it.
+inline phasemesh::Label_image small_label_image(double size) {
+  phasemesh::Image_read_options labels;
+  labels.labels = true;
+  phasemesh::Label_image image = phasemesh::read_label_image(bundled("small_categories.pgm"), labels);
+  image.set_physical_size(size, size);
+  return image;
 }
 
 /// A model of ImageSamplingTraits with exactly what the concept documents and

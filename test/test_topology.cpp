@@ -18,13 +18,7 @@ namespace params = phasemesh::parameters;
 
 namespace {
 
-phasemesh::Category_runs small_runs(double size) {
-  phasemesh::Image_read_options labels;
-  labels.labels = true;
-  phasemesh::Label_image image = phasemesh::read_label_image(bundled("small_categories.pgm"), labels);
-  image.set_physical_size(size, size);
-  return phasemesh::Category_runs(image);
-}
+phasemesh::Category_runs small_runs(double size) { return phasemesh::Category_runs(small_label_image(size)); }
 
 } // namespace
 

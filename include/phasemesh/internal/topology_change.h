@@ -13,12 +13,15 @@
 #define PHASEMESH_INTERNAL_TOPOLOGY_CHANGE_H
 
 #include <phasemesh/acceptance_criteria.h>
+#include <phasemesh/element_targets.h>
 #include <phasemesh/internal/node_mover.h>
+#include <phasemesh/split_quads.h>
 
 #include <CGAL/boost/graph/Euler_operations.h>
 
 #include <algorithm>
 #include <optional>
+#include <set>
 #include <vector>
 
 namespace phasemesh {
@@ -104,6 +107,57 @@ std::vector<typename Mesh::Face_index> apply_two_element_change(Mover& mover, Me
   }
   for (Face m : made) mover.forget(m);
   return made;
+}
+
+/// The pass that Merge Triangles and Swap Edges share: resolve the named
+/// parameters, visit the target elements in shuffled order, and for each one
+/// not yet processed let the criterion choose among the changes
+/// `candidates(mover, f, processed)` proposes, then apply it. Elements made
+/// or replaced by a change are not visited again.
+template <class Mesh, class NamedParameters, class Candidates>
+Topology_report two_element_pass(Mesh& mesh, const Category_runs& runs, const NamedParameters& np,
+                                 Candidates&& candidates) {
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
+  using Face = typename Mesh::Face_index;
+  const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
+  const Element_targets targets = choose_parameter(get_parameter(np, internal_np::element_targets), Element_targets::all_elements());
+  Acceptance_criterion criterion =
+      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy());
+  criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), criterion.alpha);
+  const auto seed = static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u));
+  Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
+  Random random(seed);
+  Topology_report report;
+  report.elements_before = mesh.number_of_faces();
+  report.energy_before = mover.total_energy();
+  std::vector<Face> order = element_target_list(mover, targets);
+  random.shuffle(order);
+  std::set<Face> processed, removed;
+  for (Face f : order) {
+    if (removed.count(f)) continue;
+    processed.insert(f);
+    const std::vector<Two_element_change<Mesh>> changes_of_f = candidates(mover, f, processed);
+    if (changes_of_f.empty()) continue;
+    ++report.candidates;
+    std::vector<Trial_change> changes;
+    for (const auto& c : changes_of_f) changes.push_back(evaluate_two_element_change(mover, mesh, c));
+    const auto choice = choose_change(criterion, changes);
+    if (!choice) continue;
+    const Face g = mesh.face(mesh.opposite(changes_of_f[*choice].shared));
+    processed.insert(g);
+    removed.insert(g);
+    removed.insert(f);
+    for (Face made : apply_two_element_change(mover, mesh, changes_of_f[*choice])) processed.insert(made);
+    ++report.accepted;
+  }
+  mesh.collect_garbage();
+  report.elements_after = mesh.number_of_faces();
+  Node_mover<Mesh, Kernel> after(mesh, runs, gt, criterion);
+  report.energy_after = after.total_energy();
+  after.store_measures();
+  return report;
 }
 
 } // namespace internal
