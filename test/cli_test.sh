@@ -105,6 +105,8 @@ if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['homogenei
 # topology modifiers
 out=$("$tool" split-quads $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.9 -o "$work/sq.json")
 if same_geometry "$work/sq.json" "$ref/skeletons/splitquads.json"; then ok; else bad "split-quads = splitquads: $out"; fi
+out=$("$tool" rationalize $L --skeleton "$ref/skeletons/modsecond.json" --ratio 5 --wide-angle 150 --acute-angle 30 --obtuse-angle 130 --iterations 3 --seed 1 -o "$work/ra.json")
+if [[ $out == *'"illegal":0'* ]] && "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['elements'] < 227, s" "$out"; then ok; else bad "rationalize: $out"; fi
 for cmd in merge-triangles swap-edges; do
   out=$("$tool" $cmd $L --skeleton "$ref/skeletons/modsecond.json" --seed 2 -o "$work/$cmd.json")
   if [[ $out == *'"illegal":0'* ]]; then ok; else bad "$cmd: $out"; fi
@@ -199,6 +201,9 @@ refuse "fix-illegal: no criterion option" fix-illegal $L --skeleton "$m" --crite
 refuse "split-quads: unknown method" split-quads $L --skeleton "$m" --method guess -o "$o"
 refuse "swap-edges: unknown targets" swap-edges $L --skeleton "$m" --targets most -o "$o"
 refuse "merge-triangles: alpha nan" merge-triangles $L --skeleton "$m" --alpha nan -o "$o"
+refuse "rationalize: obtuse angle out of range" rationalize $L --skeleton "$m" --obtuse-angle 200 -o "$o"
+refuse "rationalize: ratio below 1" rationalize $L --skeleton "$m" --ratio 0.5 -o "$o"
+refuse "rationalize: unknown method" rationalize $L --skeleton "$m" --method guess -o "$o"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"

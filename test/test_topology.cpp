@@ -8,6 +8,7 @@
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/skeleton_statistics.h>
 #include <phasemesh/merge_triangles.h>
+#include <phasemesh/rationalize.h>
 #include <phasemesh/split_quads.h>
 #include <phasemesh/swap_edges.h>
 
@@ -86,4 +87,48 @@ TEMPLATE_TEST_CASE("merge triangles and swap edges on modsecond match or beat OO
     CHECK(ours <= theirs);
     CHECK(phasemesh::number_of_illegal_elements(mesh) == 0);
   }
+}
+
+TEMPLATE_TEST_CASE("rationalize on modsecond matches or beats OOF2", "[rationalize][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Category_runs runs = small_runs(20);
+  phasemesh::Rationalizers r;
+  r.ratio = 5.0;
+  r.wide_angle_deg = 150;
+  r.acute_angle_deg = 30;
+  r.obtuse_angle_deg = 130;
+  r.iterations = 3;
+  Mesh mesh;
+  phasemesh::read_skeleton_json(reference_skeleton("modsecond"), mesh);
+  const Mesh before = mesh;
+  const auto report = phasemesh::rationalize(
+      mesh, runs, params::acceptance_criterion(phasemesh::Acceptance_criterion::average_energy(0.3)).rationalizers(r).random_seed(1));
+  const phasemesh::Skeleton_check check = phasemesh::check_skeleton(mesh, runs.domain());
+  INFO(check.problem);
+  REQUIRE(check.valid());
+  CHECK(report.accepted > 0);
+  CHECK(phasemesh::number_of_illegal_elements(mesh) == 0);
+  Mesh oof2;
+  phasemesh::read_skeleton_json(reference_skeleton("rationalize"), oof2);
+  const double ours = mean_energy(mesh, runs, 0.3), theirs = mean_energy(oof2, runs, 0.3);
+  INFO("mean E (alpha 0.3): before " << mean_energy(before, runs, 0.3) << ", phasemesh " << ours << ", OOF2 " << theirs
+                                      << "; elements " << mesh.number_of_faces());
+  CHECK(ours <= theirs);
+  // Corners and pinned nodes stay.
+  for (const auto& corner : {typename TestType::Point_2(0, 0), typename TestType::Point_2(20, 0),
+                             typename TestType::Point_2(0, 20), typename TestType::Point_2(20, 20)}) {
+    std::size_t found = 0;
+    for (auto v : mesh.vertices()) found += mesh.point(v) == corner;
+    CHECK(found == 1);
+  }
+  // The automatic method, and bad parameters.
+  Mesh automatic;
+  phasemesh::read_skeleton_json(reference_skeleton("modsecond"), automatic);
+  phasemesh::Rationalizers a;
+  a.automatic = true;
+  phasemesh::rationalize(automatic, runs, params::rationalizers(a));
+  REQUIRE(phasemesh::is_valid_skeleton(automatic, runs.domain()));
+  phasemesh::Rationalizers bad;
+  bad.obtuse_angle_deg = 200;
+  CHECK_THROWS_AS(phasemesh::rationalize(automatic, runs, params::rationalizers(bad)), phasemesh::Invalid_parameter);
 }

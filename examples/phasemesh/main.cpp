@@ -18,6 +18,7 @@
 #include <phasemesh/snap_anneal.h>
 #include <phasemesh/snap_nodes.h>
 #include <phasemesh/merge_triangles.h>
+#include <phasemesh/rationalize.h>
 #include <phasemesh/split_quads.h>
 #include <phasemesh/swap_edges.h>
 #include <phasemesh/version.h>
@@ -352,7 +353,7 @@ struct Node_mover_command {
 
 /// split-quads, merge-triangles and swap-edges.
 struct Topology_command {
-  enum class Which { split_quads, merge_triangles, swap_edges };
+  enum class Which { split_quads, merge_triangles, swap_edges, rationalize };
   Which which;
   Image_options image;
   Outputs outputs{{"json", "vtu", "svg"}};
@@ -360,12 +361,15 @@ struct Topology_command {
   std::string skeleton, targets = "all", criterion = "average-energy", method = "geographic";
   double alpha = 0.3;
   unsigned int seed = 0;
+  phasemesh::Rationalizers rationalizers;
+  std::string method_of_rationalize = "specified";
 
   Topology_command(CLI::App& app, Which w) : which(w) {
-    static const char* names[] = {"split-quads", "merge-triangles", "swap-edges"};
+    static const char* names[] = {"split-quads", "merge-triangles", "swap-edges", "rationalize"};
     static const char* help[] = {"cut quads into two triangles (OOF2's Split Quads)",
                                  "join pairs of triangles of one phase into quads (OOF2's Merge Triangles)",
-                                 "re-cut pairs of adjacent elements (OOF2's Swap Edges)"};
+                                 "re-cut pairs of adjacent elements (OOF2's Swap Edges)",
+                                 "remove short sides, split wide quads, remove bad triangles (OOF2's Rationalize)"};
     auto* c = app.add_subcommand(names[int(w)], help[int(w)]);
     image.add_to(*c, false, false);
     c->add_option("--skeleton", skeleton, "skeleton (.json); it gives the physical size")->required();
@@ -375,6 +379,15 @@ struct Topology_command {
     c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
     if (w == Which::split_quads) c->add_option("--method", method, "geographic (default) or trial-and-error");
     else c->add_option("--seed", seed, "random seed; the same seed gives the same mesh (default 0)");
+    if (w == Which::rationalize) {
+      c->add_option("--ratio", rationalizers.ratio, "Remove Short Sides: side ratio (default 5)");
+      c->add_option("--wide-angle", rationalizers.wide_angle_deg, "Split Wide Quads: angle in degrees (default 150)");
+      c->add_option("--acute-angle", rationalizers.acute_angle_deg, "Remove Bad Triangles: acute angle (default 15)");
+      c->add_option("--obtuse-angle", rationalizers.obtuse_angle_deg, "Remove Bad Triangles: obtuse angle (default 150)");
+      c->add_option("--iterations", rationalizers.iterations, "number of iterations (default 1)");
+      c->add_option("--method", method_of_rationalize,
+                    "specified (default: every rationalizer with its thresholds) or automatic (no thresholds)");
+    }
     outputs.add_to(*c);
     picture.add_to(*c);
     c->callback([this] { run(); });
@@ -412,6 +425,15 @@ struct Topology_command {
     case Which::split_quads: phasemesh::split_quads(in.mesh, runs, parameters); break;
     case Which::merge_triangles: phasemesh::merge_triangles(in.mesh, runs, parameters); break;
     case Which::swap_edges: phasemesh::swap_edges(in.mesh, runs, parameters); break;
+    case Which::rationalize: {
+      phasemesh::Rationalizers r = rationalizers;
+      if (method_of_rationalize == "automatic") r.automatic = true;
+      else if (method_of_rationalize != "specified")
+        throw phasemesh::Invalid_parameter("unknown --method '" + method_of_rationalize +
+                                           "': use specified or automatic");
+      phasemesh::rationalize(in.mesh, runs, parameters.rationalizers(r));
+      break;
+    }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto measures = measure(in.mesh, runs);
@@ -441,7 +463,7 @@ int main(int argc, char** argv) {
       snap_anneal(app, Which::snap_anneal), fix_illegal(app, Which::fix_illegal);
   using Topology = Topology_command::Which;
   Topology_command split_quads(app, Topology::split_quads), merge_triangles(app, Topology::merge_triangles),
-      swap_edges(app, Topology::swap_edges);
+      swap_edges(app, Topology::swap_edges), rationalize(app, Topology::rationalize);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -368,6 +368,24 @@ Node_move_report fiddle_nodes(Node_mover<Mesh, GeomTraits>& mover, const Node_ta
   return report;
 }
 
+/// Keeps removed elements' and nodes' indices from being reused while it
+/// lives (Surface_mesh's garbage recycling off), so that sets of indices stay
+/// true during a topology pass; restores the mesh's setting at the end.
+template <class Mesh>
+class No_recycling {
+public:
+  explicit No_recycling(Mesh& mesh) : mesh_(mesh), recycled_(mesh.does_recycle_garbage()) {
+    mesh.set_recycle_garbage(false);
+  }
+  No_recycling(const No_recycling&) = delete;
+  No_recycling& operator=(const No_recycling&) = delete;
+  ~No_recycling() { mesh_.set_recycle_garbage(recycled_); }
+
+private:
+  Mesh& mesh_;
+  bool recycled_;
+};
+
 /// The named parameters every node mover reads, resolved.
 struct Node_mover_parameters {
   Node_targets targets;

@@ -127,6 +127,9 @@ Topology_report two_element_pass(Mesh& mesh, const Category_runs& runs, const Na
       choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy());
   criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), criterion.alpha);
   const auto seed = static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u));
+  // Removed elements keep their indices (not reused) until the garbage is
+  // collected at the end, so the sets of indices below stay true.
+  const No_recycling<Mesh> no_recycling(mesh);
   Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
   Random random(seed);
   Topology_report report;

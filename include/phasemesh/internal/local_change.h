@@ -1,0 +1,172 @@
+// phasemesh/internal/local_change.h -- a general local change of a skeleton:
+// remove some elements, add polygons over (some of) their nodes, move nodes,
+// drop nodes merged into others. Used by Rationalize. Not documented API.
+//
+// Evaluation measures the added polygons (with the moves applied) against the
+// removed elements (deltaE = mean E added - mean E removed). Applying removes
+// the elements with Euler::remove_face, which also deletes nodes and edges
+// left alone; a node the new polygons need that was deleted so is made again
+// with its point, pin and mobility. If a polygon does not fit (the change
+// would make the mesh non-manifold) everything is put back.
+#ifndef PHASEMESH_INTERNAL_LOCAL_CHANGE_H
+#define PHASEMESH_INTERNAL_LOCAL_CHANGE_H
+
+#include <phasemesh/acceptance_criteria.h>
+#include <phasemesh/internal/node_mover.h>
+
+#include <CGAL/boost/graph/Euler_operations.h>
+
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace phasemesh {
+namespace internal {
+
+template <class Mesh>
+struct Local_change {
+  using Vertex = typename Mesh::Vertex_index;
+  using Face = typename Mesh::Face_index;
+  std::vector<Face> remove;
+  std::vector<std::vector<Vertex>> add;
+  std::vector<std::pair<Vertex, typename Mesh::Point>> moves;
+  std::vector<Vertex> dropped; ///< nodes merged away: no added polygon uses them
+};
+
+template <class Mesh>
+std::vector<typename Mesh::Vertex_index> face_vertices(const Mesh& mesh, typename Mesh::Face_index f) {
+  std::vector<typename Mesh::Vertex_index> v;
+  for (auto x : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) v.push_back(x);
+  return v;
+}
+
+/// The change that merges each `from` node into its `to` node: every element
+/// at a merged node is replaced by its polygon with the node renamed, repeated
+/// nodes dropped, and polygons of fewer than three nodes dropped.
+template <class Mesh>
+Local_change<Mesh> merge_change(const Mesh& mesh,
+                                const std::vector<std::pair<typename Mesh::Vertex_index, typename Mesh::Vertex_index>>& merges) {
+  using Vertex = typename Mesh::Vertex_index;
+  Local_change<Mesh> c;
+  std::map<Vertex, Vertex> rename;
+  for (const auto& [from, to] : merges) rename[from] = to;
+  for (const auto& [from, to] : merges) {
+    c.dropped.push_back(from);
+    for (auto h : CGAL::halfedges_around_target(mesh.halfedge(from), mesh))
+      if (!mesh.is_border(h) && std::find(c.remove.begin(), c.remove.end(), mesh.face(h)) == c.remove.end())
+        c.remove.push_back(mesh.face(h));
+  }
+  for (auto f : c.remove) {
+    std::vector<Vertex> polygon;
+    for (Vertex v : face_vertices(mesh, f)) {
+      const auto r = rename.find(v);
+      const Vertex w = r == rename.end() ? v : r->second;
+      if (polygon.empty() || polygon.back() != w) polygon.push_back(w);
+    }
+    while (polygon.size() > 1 && polygon.front() == polygon.back()) polygon.pop_back();
+    if (polygon.size() >= 3) c.add.push_back(polygon);
+  }
+  return c;
+}
+
+template <class Mover, class Mesh>
+Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_change<Mesh>& c) {
+  Trial_change change;
+  if (c.remove.empty()) {
+    change.legal = false;
+    return change;
+  }
+  double before = 0;
+  for (auto f : c.remove) before += mover.energy(mover.measure(f));
+  std::map<typename Mesh::Vertex_index, typename Mesh::Point> moved(c.moves.begin(), c.moves.end());
+  double after = 0;
+  for (const auto& polygon : c.add) {
+    std::vector<typename Mesh::Point> p;
+    for (auto v : polygon) {
+      const auto m = moved.find(v);
+      p.push_back(m == moved.end() ? mesh.point(v) : m->second);
+    }
+    const auto m = mover.measure_polygon(p);
+    if (m.illegal) change.legal = false;
+    after += mover.energy(m);
+    if (mover.criterion().limited()) change.after.push_back({m.homogeneity, m.shape, std::nullopt, std::nullopt});
+  }
+  change.delta_energy = (c.add.empty() ? 0.0 : after / double(c.add.size())) - before / double(c.remove.size());
+  return change;
+}
+
+/// Applies `c`; returns the added faces, or nothing (the mesh as it was,
+/// up to node indices) if the polygons do not fit.
+template <class Mover, class Mesh>
+std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(Mover& mover, Mesh& mesh, const Local_change<Mesh>& c) {
+  using Face = typename Mesh::Face_index;
+  using Vertex = typename Mesh::Vertex_index;
+  auto pinned = pinned_map(mesh);
+  auto mobility = mobility_map(mesh);
+  struct Node {
+    typename Mesh::Point point;
+    bool pinned;
+    Mobility mobility;
+  };
+  std::map<Vertex, Node> nodes;
+  std::vector<std::vector<Vertex>> saved;
+  for (Face f : c.remove) {
+    saved.push_back(face_vertices(mesh, f));
+    for (Vertex v : saved.back()) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v)};
+  }
+  for (const auto& polygon : c.add)
+    for (Vertex v : polygon) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v)};
+  for (Face f : c.remove) {
+    mover.forget(f);
+    CGAL::Euler::remove_face(mesh.halfedge(f), mesh);
+  }
+  std::map<Vertex, Vertex> remade;
+  auto alive = [&](Vertex v) {
+    if (!mesh.is_removed(v)) return v;
+    auto found = remade.find(v);
+    if (found != remade.end()) return found->second;
+    const Vertex w = mesh.add_vertex(nodes[v].point);
+    put(pinned, w, nodes[v].pinned);
+    put(mobility, w, nodes[v].mobility);
+    remade[v] = w;
+    return w;
+  };
+  auto add_all = [&](const std::vector<std::vector<Vertex>>& polygons, std::vector<Face>& added) {
+    for (const auto& polygon : polygons) {
+      std::vector<Vertex> live;
+      for (Vertex v : polygon) live.push_back(alive(v));
+      const Face f = mesh.add_face(live);
+      if (f == Mesh::null_face()) return false;
+      added.push_back(f);
+    }
+    return true;
+  };
+  std::vector<Face> added;
+  bool fits = add_all(c.add, added);
+  for (Vertex v : c.dropped)
+    if (fits && !mesh.is_removed(v) && mesh.halfedge(v) != Mesh::null_halfedge()) fits = false;
+  if (!fits) {
+    for (Face f : added) CGAL::Euler::remove_face(mesh.halfedge(f), mesh);
+    std::vector<Face> restored;
+    add_all(saved, restored);
+    for (Face f : restored) mover.forget(f);
+    return std::nullopt;
+  }
+  for (Vertex v : c.dropped)
+    if (!mesh.is_removed(v)) mesh.remove_vertex(v);
+  for (const auto& [v, p] : c.moves) {
+    const Vertex w = alive(v);
+    mesh.point(w) = p;
+    put(mobility, w, boundary_mobility(p, mover.runs().domain()));
+    for (auto h : CGAL::halfedges_around_target(mesh.halfedge(w), mesh))
+      if (!mesh.is_border(h)) mover.forget(mesh.face(h));
+  }
+  for (Face f : added) mover.forget(f);
+  return added;
+}
+
+} // namespace internal
+} // namespace phasemesh
+
+#endif // PHASEMESH_INTERNAL_LOCAL_CHANGE_H
