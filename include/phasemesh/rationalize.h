@@ -244,13 +244,12 @@ Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using Face = typename Mesh::Face_index;
   const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
-  const Element_targets targets = choose_parameter(get_parameter(np, internal_np::element_targets), Element_targets::all_elements());
-  Acceptance_criterion criterion =
-      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy());
-  criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), criterion.alpha);
+  const internal::Topology_parameters p = internal::topology_parameters(np);
+  const Element_targets& targets = p.targets;
+  const Acceptance_criterion& criterion = p.criterion;
   const Rationalizers rationalizers = choose_parameter(get_parameter(np, internal_np::rationalizers), Rationalizers());
   rationalizers.check();
-  const auto seed = static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u));
+  const unsigned int seed = p.seed;
   // Removed elements and nodes keep their indices (and are not reused) until
   // the garbage is collected at the end, so the sets of indices below stay true.
   const internal::No_recycling<Mesh> no_recycling(mesh);

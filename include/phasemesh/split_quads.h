@@ -72,6 +72,27 @@ std::vector<typename Mover::Face> element_target_list(Mover& mover, const Elemen
   return faces;
 }
 
+/// The named parameters every topology modifier reads, resolved.
+struct Topology_parameters {
+  Element_targets targets;
+  Acceptance_criterion criterion;
+  unsigned int seed;
+};
+
+template <class NamedParameters>
+Topology_parameters topology_parameters(const NamedParameters& np) {
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  Topology_parameters p{
+      choose_parameter(get_parameter(np, internal_np::element_targets), Element_targets::all_elements()),
+      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy()),
+      static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u))};
+  // alpha, when given, is the criterion's alpha.
+  p.criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), p.criterion.alpha);
+  p.criterion.check();
+  return p;
+}
+
 } // namespace internal
 
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
@@ -83,10 +104,9 @@ Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
   using Face = typename Mesh::Face_index;
   using Halfedge = typename Mesh::Halfedge_index;
   const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
-  const Element_targets targets = choose_parameter(get_parameter(np, internal_np::element_targets), Element_targets::all_elements());
-  Acceptance_criterion criterion =
-      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy());
-  criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), criterion.alpha);
+  const internal::Topology_parameters p = internal::topology_parameters(np);
+  const Element_targets& targets = p.targets;
+  const Acceptance_criterion& criterion = p.criterion;
   const Split_method method = choose_parameter(get_parameter(np, internal_np::split_method), Split_method::geographic);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
   Topology_report report;

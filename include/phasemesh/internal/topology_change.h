@@ -122,11 +122,10 @@ Topology_report two_element_pass(Mesh& mesh, const Category_runs& runs, const Na
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using Face = typename Mesh::Face_index;
   const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
-  const Element_targets targets = choose_parameter(get_parameter(np, internal_np::element_targets), Element_targets::all_elements());
-  Acceptance_criterion criterion =
-      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy());
-  criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), criterion.alpha);
-  const auto seed = static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u));
+  const Topology_parameters p = topology_parameters(np);
+  const Element_targets& targets = p.targets;
+  const Acceptance_criterion& criterion = p.criterion;
+  const unsigned int seed = p.seed;
   // Removed elements keep their indices (not reused) until the garbage is
   // collected at the end, so the sets of indices below stay true.
   const No_recycling<Mesh> no_recycling(mesh);
