@@ -378,7 +378,9 @@ struct Topology_command {
                   "average-energy (default), unconditional, limited-average-energy or limited-unconditional");
     c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
     if (w == Which::split_quads) c->add_option("--method", method, "geographic (default) or trial-and-error");
-    else c->add_option("--seed", seed, "random seed; the same seed gives the same mesh (default 0)");
+    c->add_option("--seed", seed,
+                  w == Which::split_quads ? "accepted for uniformity: split-quads visits the quads in order (default 0)"
+                                          : "random seed; the same seed gives the same mesh (default 0)");
     if (w == Which::rationalize) {
       c->add_option("--ratio", rationalizers.ratio, "Remove Short Sides: side ratio (default 5)");
       c->add_option("--wide-angle", rationalizers.wide_angle_deg, "Split Wide Quads: angle in degrees (default 150)");
