@@ -5,6 +5,7 @@
 #include "test_support.h"
 
 #include <phasemesh/acceptance_criteria.h>
+#include <phasemesh/modifier_visitor.h>
 #include <phasemesh/anneal.h>
 #include <phasemesh/category_runs.h>
 #include <phasemesh/fix_illegal_elements.h>
@@ -212,4 +213,41 @@ TEMPLATE_TEST_CASE("snap_nodes from modbase ends with a higher index than anneal
     INFO("snap nodes " << s << ", anneal " << a);
     CHECK(s > a);
   }
+}
+
+namespace {
+
+struct Counting_visitor : phasemesh::Modifier_visitor {
+  std::vector<std::string> events;
+  void started(const char* name) { events.push_back(std::string("started ") + name); }
+  void progress(const char* name, std::size_t step, std::size_t steps) {
+    events.push_back(std::string("progress ") + name + " " + std::to_string(step) + "/" + std::to_string(steps));
+  }
+  void finished(const char* name) { events.push_back(std::string("finished ") + name); }
+};
+
+struct Throwing_visitor : phasemesh::Modifier_visitor {
+  void progress(const char*, std::size_t, std::size_t) { throw std::runtime_error("stop"); }
+};
+
+} // namespace
+
+TEMPLATE_TEST_CASE("modifiers report to a visitor", "[visitor]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  Mesh mesh = load<Mesh>("modbase");
+  Counting_visitor v;
+  phasemesh::anneal(mesh, runs, params::visitor(std::ref(v)).iteration_control(Iteration_control::fixed(2)));
+  CHECK(v.events == std::vector<std::string>{"started anneal", "progress anneal 1/2", "progress anneal 2/2", "finished anneal"});
+  v.events.clear();
+  phasemesh::snap_nodes(mesh, runs, params::visitor(std::ref(v)));
+  CHECK(v.events.front() == "started snap_nodes");
+  CHECK(v.events.back() == "finished snap_nodes");
+  // By value: the modifier works on a copy.
+  Counting_visitor copy;
+  phasemesh::smooth(mesh, runs, params::visitor(copy));
+  CHECK(copy.events.empty());
+  // A throwing visitor stops the modifier; the mesh stays valid.
+  CHECK_THROWS_AS(phasemesh::anneal(mesh, runs, params::visitor(Throwing_visitor())), std::runtime_error);
+  CHECK(phasemesh::is_valid_skeleton(mesh, runs.domain()));
 }

@@ -36,7 +36,7 @@ Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
   internal::Random random(p.seed);
   const double dx = runs.domain().pixel_width(), dy = runs.domain().pixel_height();
   using FT = typename Kernel::FT;
-  return internal::fiddle_nodes(mover, p.targets, p.control, p.temperature, random, [&](auto v) {
+  return internal::fiddle_nodes("anneal", internal::visitor_of(np), mover, p.targets, p.control, p.temperature, random, [&](auto v) {
     const auto& here = mesh.point(v);
     const FT x = here.x() + FT(p.delta * dx * random.normal());
     const FT y = here.y() + FT(p.delta * dy * random.normal());

@@ -47,6 +47,8 @@ Fix_illegal_report fix_illegal_elements(Mesh& mesh, const Category_runs& runs,
       if (mover.measure(f).illegal) faces.push_back(f);
     return faces;
   };
+  auto visitor = internal::visitor_of(np);
+  internal::unwrap_visitor(visitor).started("fix_illegal_elements");
   Fix_illegal_report report;
   std::vector<Face> bad = illegal();
   report.illegal_before = bad.size();
@@ -74,10 +76,12 @@ Fix_illegal_report fix_illegal_elements(Mesh& mesh, const Category_runs& runs,
     }
     report.moves += moved;
     bad = illegal();
+    internal::unwrap_visitor(visitor).progress("fix_illegal_elements", report.passes, max_fix_illegal_passes);
     if (moved == 0) break;
   }
   report.remaining = bad.size();
   mover.store_measures();
+  internal::unwrap_visitor(visitor).finished("fix_illegal_elements");
   return report;
 }
 

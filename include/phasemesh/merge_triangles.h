@@ -24,7 +24,7 @@ template <class Mesh, class NamedParameters = parameters::Default_named_paramete
 Topology_report merge_triangles(Mesh& mesh, const Category_runs& runs,
                                 const NamedParameters& np = parameters::default_values()) {
   using Face = typename Mesh::Face_index;
-  return internal::two_element_pass(mesh, runs, np, [&](auto& mover, Face f, const std::set<Face>& processed) {
+  return internal::two_element_pass("merge_triangles", mesh, runs, np, [&](auto& mover, Face f, const std::set<Face>& processed) {
     std::vector<internal::Two_element_change<Mesh>> candidates;
     if (mesh.degree(f) != 3) return candidates;
     for (auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {

@@ -256,6 +256,8 @@ Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
   internal::Random random(seed);
   internal::Rationalizer_worker<Mesh, decltype(mover)> worker(mesh, mover, rationalizers);
+  auto visitor = internal::visitor_of(np);
+  internal::unwrap_visitor(visitor).started("rationalize");
   Topology_report report;
   report.elements_before = mesh.number_of_faces();
   report.energy_before = mover.total_energy();
@@ -283,12 +285,14 @@ Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
         }
       }
     }
+    internal::unwrap_visitor(visitor).progress("rationalize", iteration + 1, rationalizers.iterations);
   }
   mesh.collect_garbage();
   report.elements_after = mesh.number_of_faces();
   internal::Node_mover<Mesh, Kernel> after(mesh, runs, gt, criterion);
   report.energy_after = after.total_energy();
   after.store_measures();
+  internal::unwrap_visitor(visitor).finished("rationalize");
   return report;
 }
 

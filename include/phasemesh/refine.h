@@ -47,6 +47,7 @@
 #include <phasemesh/category_runs.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/refine/refine_worker.h>
+#include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
 
 namespace phasemesh {
@@ -69,7 +70,12 @@ Refine_report refine(Mesh& mesh, const Category_runs& runs,
   const double alpha = choose_parameter(get_parameter(np, internal_np::alpha), 0.3);
   const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
   internal::Refine_worker<Mesh, Kernel> worker(mesh, runs, gt, targets, divider, minlength, rules, alpha);
-  return worker.run();
+  auto visitor = internal::visitor_of(np);
+  internal::unwrap_visitor(visitor).started("refine");
+  const Refine_report report = worker.run();
+  internal::unwrap_visitor(visitor).progress("refine", 1, 1);
+  internal::unwrap_visitor(visitor).finished("refine");
+  return report;
 }
 
 /// The paper's Snap Refine: refine(mesh, runs, np) with the transition-point

@@ -23,7 +23,7 @@ Node_move_report smooth(Mesh& mesh, const Category_runs& runs,
   const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
   internal::Random random(p.seed);
-  return internal::fiddle_nodes(mover, p.targets, p.control, p.temperature, random, [&](auto v) {
+  return internal::fiddle_nodes("smooth", internal::visitor_of(np), mover, p.targets, p.control, p.temperature, random, [&](auto v) {
     return std::vector<typename decltype(mover)::Moves>{{{v, mover.neighbour_average(v)}}};
   });
 }

@@ -25,7 +25,7 @@ Node_move_report snap_anneal(Mesh& mesh, const Category_runs& runs,
   const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
   internal::Random random(p.seed);
-  return internal::fiddle_nodes(mover, p.targets, p.control, 0.0, random, [&](auto v) {
+  return internal::fiddle_nodes("snap_anneal", internal::visitor_of(np), mover, p.targets, p.control, 0.0, random, [&](auto v) {
     std::vector<typename decltype(mover)::Moves> trials;
     for (const auto& c : internal::snap_candidates(mover, v)) trials.push_back({{v, c}});
     return trials;

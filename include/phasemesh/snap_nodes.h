@@ -60,6 +60,8 @@ Node_move_report snap_nodes(Mesh& mesh, const Category_runs& runs,
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
   using Mover = decltype(mover);
   internal::Random random(p.seed);
+  auto visitor = internal::visitor_of(np);
+  internal::unwrap_visitor(visitor).started("snap_nodes");
   Node_move_report report;
   report.energy_before = mover.total_energy();
   std::vector<Vertex> targets = mover.targets(p.targets);
@@ -109,6 +111,8 @@ Node_move_report snap_nodes(Mesh& mesh, const Category_runs& runs,
   report.iterations = 1;
   report.energy_after = mover.total_energy();
   mover.store_measures();
+  internal::unwrap_visitor(visitor).progress("snap_nodes", 1, 1);
+  internal::unwrap_visitor(visitor).finished("snap_nodes");
   return report;
 }
 

@@ -25,6 +25,7 @@
 #include <phasemesh/acceptance_criteria.h>
 #include <phasemesh/element_targets.h>
 #include <phasemesh/internal/node_mover.h>
+#include <phasemesh/modifier_visitor.h>
 
 #include <CGAL/boost/graph/Euler_operations.h>
 
@@ -109,6 +110,8 @@ Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
   const Acceptance_criterion& criterion = p.criterion;
   const Split_method method = choose_parameter(get_parameter(np, internal_np::split_method), Split_method::geographic);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
+  auto visitor = internal::visitor_of(np);
+  internal::unwrap_visitor(visitor).started("split_quads");
   Topology_report report;
   report.elements_before = mesh.number_of_faces();
   report.energy_before = mover.total_energy();
@@ -186,6 +189,8 @@ Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
   report.elements_after = mesh.number_of_faces();
   report.energy_after = mover.total_energy();
   mover.store_measures();
+  internal::unwrap_visitor(visitor).progress("split_quads", 1, 1);
+  internal::unwrap_visitor(visitor).finished("split_quads");
   return report;
 }
 

@@ -37,7 +37,7 @@ Topology_report swap_edges(Mesh& mesh, const Category_runs& runs,
   using Vertex = typename Mesh::Vertex_index;
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
   const auto pinned = pinned_map(mesh);
-  return internal::two_element_pass(mesh, runs, np, [&](auto& mover, Face f, const std::set<Face>& processed) {
+  return internal::two_element_pass("swap_edges", mesh, runs, np, [&](auto& mover, Face f, const std::set<Face>& processed) {
     std::vector<internal::Two_element_change<Mesh>> candidates;
     for (auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
       const auto across = mesh.opposite(h);

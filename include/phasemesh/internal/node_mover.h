@@ -18,6 +18,7 @@
 #include <phasemesh/internal/exact_number.h>
 #include <phasemesh/internal/random.h>
 #include <phasemesh/legality.h>
+#include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/node_targets.h>
 #include <phasemesh/skeleton.h>
@@ -314,13 +315,14 @@ private:
 /// shuffles the targets and, for each, asks `trials(v)` for candidate move
 /// sets, evaluates them and lets the criterion (and, with temperature T > 0,
 /// the Metropolis rule exp(-deltaE / T) > r) decide.
-template <class Mesh, class GeomTraits, class Trials>
-Node_move_report fiddle_nodes(Node_mover<Mesh, GeomTraits>& mover, const Node_targets& targets,
-                              const Iteration_control& control, double temperature, Random& random,
-                              Trials&& trials) {
+template <class Mesh, class GeomTraits, class Visitor, class Trials>
+Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh, GeomTraits>& mover,
+                              const Node_targets& targets, const Iteration_control& control,
+                              double temperature, Random& random, Trials&& trials) {
   control.check();
   if (!(temperature >= 0) || !std::isfinite(temperature))
     throw Invalid_parameter("the temperature must be a finite number >= 0");
+  unwrap_visitor(visitor).started(name);
   Node_move_report report;
   report.energy_before = mover.total_energy();
   std::vector<typename Mesh::Vertex_index> nodes;
@@ -356,6 +358,7 @@ Node_move_report fiddle_nodes(Node_mover<Mesh, GeomTraits>& mover, const Node_ta
     }
     report.accepted += accepted;
     ++report.iterations;
+    unwrap_visitor(visitor).progress(name, report.iterations, control.cap());
     if (control.kind == Iteration_control::Kind::conditional) {
       const double rate = accepted + refused ? 100.0 * double(accepted) / double(accepted + refused) : 0.0;
       const double reduction_rate = start > 0 ? 100.0 * reduction / start : 0.0;
@@ -365,6 +368,7 @@ Node_move_report fiddle_nodes(Node_mover<Mesh, GeomTraits>& mover, const Node_ta
   }
   report.energy_after = mover.total_energy();
   mover.store_measures();
+  unwrap_visitor(visitor).finished(name);
   return report;
 }
 

@@ -115,8 +115,10 @@ std::vector<typename Mesh::Face_index> apply_two_element_change(Mover& mover, Me
 /// `candidates(mover, f, processed)` proposes, then apply it. Elements made
 /// or replaced by a change are not visited again.
 template <class Mesh, class NamedParameters, class Candidates>
-Topology_report two_element_pass(Mesh& mesh, const Category_runs& runs, const NamedParameters& np,
+Topology_report two_element_pass(const char* name, Mesh& mesh, const Category_runs& runs, const NamedParameters& np,
                                  Candidates&& candidates) {
+  auto visitor = visitor_of(np);
+  unwrap_visitor(visitor).started(name);
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
@@ -159,6 +161,8 @@ Topology_report two_element_pass(Mesh& mesh, const Category_runs& runs, const Na
   Node_mover<Mesh, Kernel> after(mesh, runs, gt, criterion);
   report.energy_after = after.total_energy();
   after.store_measures();
+  unwrap_visitor(visitor).progress(name, 1, 1);
+  unwrap_visitor(visitor).finished(name);
   return report;
 }
 
