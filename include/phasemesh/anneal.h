@@ -28,19 +28,17 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
-  using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
-  const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
-  const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
-  if (!(p.delta > 0) || !std::isfinite(p.delta)) throw Invalid_parameter("delta must be a finite number > 0 (pixels)");
-  internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
-  internal::Random random(p.seed);
-  const double dx = runs.domain().pixel_width(), dy = runs.domain().pixel_height();
-  using FT = typename Kernel::FT;
-  return internal::fiddle_nodes("anneal", internal::visitor_of(np), mover, p.targets, p.control, p.temperature, random, [&](auto v) {
-    const auto& here = mesh.point(v);
-    const FT x = here.x() + FT(p.delta * dx * random.normal());
-    const FT y = here.y() + FT(p.delta * dy * random.normal());
-    return std::vector<typename decltype(mover)::Moves>{{{v, mover.clamp(v, gt.construct_point_2_object()(x, y))}}};
+  using FT = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel::FT;
+  return internal::run_node_mover("anneal", mesh, runs, np, true, [&](auto& mover, internal::Random& random, const auto& p) {
+    if (!(p.delta > 0) || !std::isfinite(p.delta)) throw Invalid_parameter("delta must be a finite number > 0 (pixels)");
+    const double dx = p.delta * runs.domain().pixel_width(), dy = p.delta * runs.domain().pixel_height();
+    return [&mover, &random, &mesh, dx, dy](auto v) {
+      const auto& here = mesh.point(v);
+      const FT x = here.x() + FT(dx * random.normal());
+      const FT y = here.y() + FT(dy * random.normal());
+      return std::vector<typename std::decay_t<decltype(mover)>::Moves>{
+          {{v, mover.clamp(v, mover.traits().construct_point_2_object()(x, y))}}};
+    };
   });
 }
 

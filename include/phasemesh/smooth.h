@@ -18,13 +18,10 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report smooth(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
-  using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
-  const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
-  const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
-  internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
-  internal::Random random(p.seed);
-  return internal::fiddle_nodes("smooth", internal::visitor_of(np), mover, p.targets, p.control, p.temperature, random, [&](auto v) {
-    return std::vector<typename decltype(mover)::Moves>{{{v, mover.neighbour_average(v)}}};
+  return internal::run_node_mover("smooth", mesh, runs, np, true, [](auto& mover, internal::Random&, const auto&) {
+    return [&mover](auto v) {
+      return std::vector<typename std::decay_t<decltype(mover)>::Moves>{{{v, mover.neighbour_average(v)}}};
+    };
   });
 }
 

@@ -20,15 +20,12 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report snap_anneal(Mesh& mesh, const Category_runs& runs,
                              const NamedParameters& np = parameters::default_values()) {
-  using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
-  const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
-  const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
-  internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
-  internal::Random random(p.seed);
-  return internal::fiddle_nodes("snap_anneal", internal::visitor_of(np), mover, p.targets, p.control, 0.0, random, [&](auto v) {
-    std::vector<typename decltype(mover)::Moves> trials;
-    for (const auto& c : internal::snap_candidates(mover, v)) trials.push_back({{v, c}});
-    return trials;
+  return internal::run_node_mover("snap_anneal", mesh, runs, np, false, [](auto& mover, internal::Random&, const auto&) {
+    return [&mover](auto v) {
+      std::vector<typename std::decay_t<decltype(mover)>::Moves> trials;
+      for (const auto& c : internal::snap_candidates(mover, v)) trials.push_back({{v, c}});
+      return trials;
+    };
   });
 }
 

@@ -418,6 +418,22 @@ Node_mover_parameters node_mover_parameters(const NamedParameters& np) {
   return p;
 }
 
+/// The body of Anneal, Smooth and Snap Anneal: resolve the named parameters,
+/// make the trial generator with make_trials(mover, random, parameters), and
+/// run fiddle_nodes (with the temperature only if `use_temperature`).
+template <class Mesh, class NamedParameters, class MakeTrials>
+Node_move_report run_node_mover(const char* name, Mesh& mesh, const Category_runs& runs,
+                                const NamedParameters& np, bool use_temperature, MakeTrials&& make_trials) {
+  using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
+  const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
+  const Node_mover_parameters p = node_mover_parameters(np);
+  Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
+  Random random(p.seed);
+  auto trials = make_trials(mover, random, p);
+  return fiddle_nodes(name, visitor_of(np), mover, p.targets, p.control, use_temperature ? p.temperature : 0.0,
+                      random, trials);
+}
+
 } // namespace internal
 } // namespace phasemesh
 
