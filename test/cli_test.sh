@@ -112,6 +112,21 @@ for cmd in merge-triangles swap-edges; do
   if [[ $out == *'"illegal":0'* ]]; then ok; else bad "$cmd: $out"; fi
 done
 
+# FE mesh files: Gmsh 4.1 and Abaqus, read back by meshio with the element sets per category
+out=$("$tool" refine $L --skeleton "$ref/skeletons/modbase.json" --minlength 0 --alpha 0.5 -o "$work/fe.msh" -o "$work/fe.inp" -o "$work/fe.json")
+if "$python" "$testdir/check_mesh_files.py" "$work/fe.msh" 191 triangle=91 quad=124 && \
+   "$python" "$testdir/check_mesh_files.py" "$work/fe.inp" 191 triangle=91 quad=124 && \
+   "$python" - "$work/fe.msh" "$work/fe.inp" <<'PY'
+import sys, meshio
+msh, inp = meshio.read(sys.argv[1]), meshio.read(sys.argv[2])
+def sizes(m):
+    return {k: sum(len(b) for b in v) for k, v in m.cell_sets.items() if k.startswith("category_")}
+a, b = sizes(msh), sizes(inp)
+assert a == b and sum(a.values()) == 215 and len(a) == 8, (a, b)
+assert set(inp.point_sets) == {"bottom", "right", "top", "left"}, inp.point_sets.keys()
+PY
+then ok; else bad "gmsh / abaqus files: $out"; fi
+
 out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
 if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
 out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")

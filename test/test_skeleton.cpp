@@ -4,6 +4,7 @@
 #include "test_support.h"
 
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/io/fe_mesh.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/io/svg.h>
@@ -459,7 +460,16 @@ TEMPLATE_TEST_CASE("VTU and SVG output", "[io]", PHASEMESH_TEST_KERNELS) {
   CHECK(text.find("NumberOfPoints=\"12\" NumberOfCells=\"12\"") != std::string::npos);
   CHECK(text.find("Name=\"pinned\"") != std::string::npos);
   CHECK(text.find("Name=\"category\"") == std::string::npos);
+  std::ostringstream no_categories;
+  CHECK_THROWS_AS(phasemesh::write_gmsh(no_categories, mesh), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::write_abaqus(no_categories, mesh, phasemesh::domain_of(image)), phasemesh::Invalid_parameter);
   phasemesh::category_map(mesh);
+  std::ostringstream gmsh, abaqus;
+  phasemesh::write_gmsh(gmsh, mesh);
+  phasemesh::write_abaqus(abaqus, mesh, phasemesh::domain_of(image));
+  CHECK(gmsh.str().rfind("$MeshFormat\n4.1 0 8\n", 0) == 0);
+  CHECK(abaqus.str().find("*Element, type=CPS3") != std::string::npos);
+  CHECK(abaqus.str().find("*Nset, nset=left") != std::string::npos);
   std::ostringstream with_categories;
   phasemesh::write_vtu(with_categories, mesh);
   CHECK(with_categories.str().find("Name=\"category\"") != std::string::npos);

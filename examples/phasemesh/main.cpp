@@ -47,7 +47,7 @@ int fail(const std::string& reason, int status) {
 
 struct Grid_command {
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg"}};
+  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
   Picture_options picture;
   std::size_t nx = 0, ny = 0;
   std::string triangles;
@@ -160,7 +160,7 @@ inline std::vector<std::size_t> read_indices(const std::string& path) {
 /// refine and snap-refine.
 struct Refine_command {
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg"}};
+  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
   Picture_options picture;
   std::string skeleton;
   std::string targets = "heterogeneous:0.9";
@@ -266,7 +266,7 @@ struct Node_mover_command {
   enum class Which { anneal, smooth, snap_nodes, snap_anneal, fix_illegal };
   Which which;
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg"}};
+  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
   Picture_options picture;
   std::string skeleton;
   std::string targets = "all";
@@ -356,7 +356,7 @@ struct Topology_command {
   enum class Which { split_quads, merge_triangles, swap_edges, rationalize };
   Which which;
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg"}};
+  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
   Picture_options picture;
   std::string skeleton, targets = "all", criterion = "average-energy", method = "geographic";
   double alpha = 0.3;

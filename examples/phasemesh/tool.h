@@ -8,6 +8,7 @@
 #include <phasemesh/domain.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/io/write_file.h>
+#include <phasemesh/io/fe_mesh.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/io/svg.h>
@@ -189,6 +190,10 @@ inline void write_mesh(const std::string& extension, std::ostream& out, const Me
     phasemesh::write_vtu(out, mesh);
   else if (extension == "svg")
     phasemesh::write_svg(out, mesh, image, svg);
+  else if (extension == "msh")
+    phasemesh::write_gmsh(out, mesh);
+  else if (extension == "inp")
+    phasemesh::write_abaqus(out, mesh, domain);
   else
     throw phasemesh::Invalid_parameter("unknown output format ." + extension);
 }
