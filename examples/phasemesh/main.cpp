@@ -122,7 +122,6 @@ struct Stats_command {
     const Skeleton_input in = Skeleton_input::read(skeleton, image);
     const Mesh& mesh = in.mesh;
     const phasemesh::Label_image& labels = in.image;
-    const phasemesh::Skeleton_file_info info{in.domain, ""};
     const auto start = std::chrono::steady_clock::now();
     const auto measures = phasemesh::measure_elements(mesh, phasemesh::Category_runs(labels));
     const double seconds =
@@ -139,7 +138,7 @@ struct Stats_command {
           out << '\n';
         }
       });
-    std::cout << summary(mesh, measures, info.domain, seconds).dump() << std::endl;
+    std::cout << summary(mesh, measures, in.domain, seconds).dump() << std::endl;
   }
 };
 

@@ -84,14 +84,10 @@ template <class NamedParameters>
 Topology_parameters topology_parameters(const NamedParameters& np) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
-  Topology_parameters p{
+  return Topology_parameters{
       choose_parameter(get_parameter(np, internal_np::element_targets), Element_targets::all_elements()),
-      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy()),
+      criterion_parameter(np),
       static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u))};
-  // alpha, when given, is the criterion's alpha.
-  p.criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), p.criterion.alpha);
-  p.criterion.check();
-  return p;
 }
 
 } // namespace internal
@@ -117,7 +113,7 @@ Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
   report.energy_before = mover.total_energy();
   for (Face f : internal::element_target_list(mover, targets)) {
     if (mesh.degree(f) != 4) continue;
-    std::array<Halfedge, 4> h; // h[k] points to n_k, so edge k is h[k+1]'s... see below
+    std::array<Halfedge, 4> h; // target(h[k]) = n_k, so edge k (n_k -> n_k+1) is h[k+1]
     std::array<typename Mesh::Point, 4> n;
     {
       std::size_t k = 0;

@@ -400,20 +400,30 @@ struct Node_mover_parameters {
   unsigned int seed;
 };
 
+/// The acceptance_criterion of `np` (default Average Energy, alpha 0.3), with
+/// `alpha`, when given, as its alpha; checked.
+template <class NamedParameters>
+Acceptance_criterion criterion_parameter(const NamedParameters& np) {
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  Acceptance_criterion c =
+      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy());
+  c.alpha = choose_parameter(get_parameter(np, internal_np::alpha), c.alpha);
+  c.check();
+  return c;
+}
+
 template <class NamedParameters>
 Node_mover_parameters node_mover_parameters(const NamedParameters& np) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   Node_mover_parameters p{
       choose_parameter(get_parameter(np, internal_np::node_targets), Node_targets::all_nodes()),
-      choose_parameter(get_parameter(np, internal_np::acceptance_criterion), Acceptance_criterion::average_energy()),
+      criterion_parameter(np),
       choose_parameter(get_parameter(np, internal_np::iteration_control), Iteration_control::fixed(5)),
       choose_parameter(get_parameter(np, internal_np::temperature), 0.0),
       choose_parameter(get_parameter(np, internal_np::delta), 1.0),
       static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u))};
-  // alpha, when given, is the criterion's alpha.
-  p.criterion.alpha = choose_parameter(get_parameter(np, internal_np::alpha), p.criterion.alpha);
-  p.criterion.check();
   p.control.check();
   return p;
 }

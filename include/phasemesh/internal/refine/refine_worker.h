@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -291,8 +292,7 @@ private:
         const auto& n = elements_[e];
         for (std::size_t k = 0; k < n.size(); ++k) {
           const std::size_t a = n[k], b = n[(k + 1) % n.size()];
-          if (marks_.count(key_of(a, b)) || examined_.count(key_of(a, b))) continue;
-          examined_[key_of(a, b)] = true;
+          if (marks_.count(key_of(a, b)) || !examined_.insert(key_of(a, b)).second) continue;
           if (segment_homogeneity(points_[a], points_[b], runs_, gt_).homogeneity < targets_.threshold)
             mark_edge(a, b);
         }
@@ -367,10 +367,6 @@ private:
     points_.push_back(gt_.construct_point_2_object()(flattened(FT(p.x())), flattened(FT(p.y()))));
     return points_.size() - 1;
   }
-
-  struct Resolved {
-    std::vector<Point> points; // interior points p1.. (and the centre, last)
-  };
 
   Point label_point(const Rule_label& l, const std::vector<std::size_t>& corner,
                     const std::vector<std::vector<std::size_t>>& edge, const Point& centre,
@@ -552,7 +548,7 @@ private:
   std::vector<std::vector<std::size_t>> elements_;
   std::vector<std::optional<Element_homogeneity<FT>>> homogeneity_;
   std::map<Key, Marks> marks_;
-  std::map<Key, bool> examined_;
+  std::set<Key> examined_; // heterogeneous segments already measured
   std::map<Key, std::pair<std::size_t, std::vector<std::size_t>>> edge_nodes_;
 };
 
