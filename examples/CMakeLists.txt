@@ -10,6 +10,11 @@ add_executable(grid_skeleton_example grid_skeleton_example.cpp)
 target_link_libraries(grid_skeleton_example PRIVATE phasemesh::io)
 target_compile_definitions(grid_skeleton_example PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
 
+add_executable(auto_skeleton_example auto_skeleton_example.cpp)
+target_link_libraries(auto_skeleton_example PRIVATE phasemesh::io)
+target_compile_definitions(auto_skeleton_example PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+
 if(BUILD_TESTING)
   add_test(NAME example_grid_skeleton COMMAND grid_skeleton_example)
+  add_test(NAME example_auto_skeleton COMMAND auto_skeleton_example)
 endif()

@@ -127,6 +127,42 @@ assert set(inp.point_sets) == {"bottom", "right", "top", "left"}, inp.point_sets
 PY
 then ok; else bad "gmsh / abaqus files: $out"; fi
 
+# auto: OOF2's CHK6, every format read back by meshio (elements per category), step pictures
+out=$("$tool" auto "$data/small.ppm" --size 20 20 --units pixel --maxscale 150 --minscale 10 --threshold 0.9 \
+      -o "$work/auto.json" -o "$work/auto.msh" -o "$work/auto.inp" -o "$work/auto.vtu" -o "$work/auto.png" -o "$work/auto.svg")
+if "$python" - "$out" "$work" <<'PY'
+import json, sys, meshio
+s = json.loads(sys.argv[1]); work = sys.argv[2]
+assert abs(s["elements"] - 329) <= 0.15 * 329 and s["homogeneity_index"] >= 0.97 and s["illegal"] == 0, s
+cells = {"triangle": s["triangles"], "quad": s["quads"]}
+sets = None
+for ext in ("msh", "inp", "vtu"):
+    m = meshio.read(work + "/auto." + ext)
+    assert len(m.points) == s["nodes"], (ext, len(m.points))
+    counts = {}
+    for b in m.cells:
+        counts[b.type] = counts.get(b.type, 0) + len(b.data)
+    assert counts == cells, (ext, counts, cells)
+    if ext == "vtu":
+        per = {}
+        for c in [c for block in m.cell_data["category"] for c in block]:
+            per[int(c)] = per.get(int(c), 0) + 1
+        per = {"category_%d" % k: v for k, v in per.items()}
+    else:
+        per = {k: sum(len(b) for b in v) for k, v in m.cell_sets.items() if k.startswith("category_")}
+    per = {k: v for k, v in per.items() if v}
+    assert sets is None or per == sets, (ext, per, sets)
+    sets = per
+assert sum(sets.values()) == s["elements"], sets
+assert open(work + "/auto.png", "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+PY
+then ok; else bad "auto CHK6 / formats: $out"; fi
+mkdir "$work/steps"
+out=$("$tool" auto "$data/ellipses484.png" --step-pictures "$work/steps" --picture-width 200 --progress no -o "$work/e.json")
+if [ "$(ls "$work/steps" | tr '\n' ' ')" = "01-grid.png 02-refine.png 03-refine.png 04-snap-refine.png 05-rationalize.png 06-pin.png 07-smooth.png 08-unpin.png " ]; then ok; else bad "auto step pictures: $(ls "$work/steps")"; fi
+err=$("$tool" auto "$data/small.ppm" --progress yes -o "$work/p.json" 2>&1 >/dev/null)
+if [ "$(printf '%s\n' "$err" | grep -c '^phasemesh: ')" -eq 8 ]; then ok; else bad "auto progress lines: $err"; fi
+
 out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
 if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
 out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")
@@ -219,6 +255,15 @@ refuse "merge-triangles: alpha nan" merge-triangles $L --skeleton "$m" --alpha n
 refuse "rationalize: obtuse angle out of range" rationalize $L --skeleton "$m" --obtuse-angle 200 -o "$o"
 refuse "rationalize: ratio below 1" rationalize $L --skeleton "$m" --ratio 0.5 -o "$o"
 refuse "rationalize: unknown method" rationalize $L --skeleton "$m" --method guess -o "$o"
+refuse "auto: minscale above maxscale" auto "$data/small.ppm" --maxscale 5 --minscale 10 -o "$o"
+refuse "auto: zero maxscale" auto "$data/small.ppm" --maxscale 0 -o "$o"
+refuse "auto: nan minscale" auto "$data/small.ppm" --minscale nan -o "$o"
+refuse "auto: minscale below 1/16 pixel" auto "$data/small.ppm" --maxscale 10 --minscale 0.01 -o "$o"
+refuse "auto: threshold above 1" auto "$data/small.ppm" --threshold 1.5 -o "$o"
+refuse "auto: threshold 0" auto "$data/small.ppm" --threshold 0 -o "$o"
+refuse "auto: unknown units" auto "$data/small.ppm" --units inches -o "$o"
+refuse "auto: step pictures folder missing" auto "$data/small.ppm" --step-pictures "$work/nowhere" -o "$o"
+refuse "auto: bad picture width" auto "$data/small.ppm" --picture-width 0 -o "$work/out/m.png"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"

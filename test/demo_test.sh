@@ -1,15 +1,33 @@
 #!/usr/bin/env bash
 # test/demo_test.sh SOURCE_DIR BUILD_DIR WORK_DIR -- runs scripts/demo into
 # WORK_DIR (with the tool of BUILD_DIR) and opens every file it writes:
-# .vtu with meshio, .json with Python's json, .svg with an XML parser.
+# .vtu, .msh and .inp with meshio (the counts of the tool's summary line),
+# .json with Python's json, .svg with an XML parser, .png by its signature.
 set -euo pipefail
 source_dir=$1; build_dir=$2; work=$3
 rm -rf "$work"
-PHASEMESH_BUILD_DIR=$build_dir "$source_dir/scripts/demo" "$work" > "$work.log"
+PHASEMESH_BUILD_DIR=$build_dir "$source_dir/scripts/demo" "$work" > "$work.log" 2>&1
 python=/usr/bin/python3
-"$python" "$source_dir/test/check_mesh_files.py" "$work/small_quads.vtu" 81 quad=64
-"$python" "$source_dir/test/check_mesh_files.py" "$work/small_triangles.vtu" 289 triangle=512
+"$python" - "$work" "$work.log" <<'PY'
+import json, sys, meshio
+work, log = sys.argv[1], open(sys.argv[2]).read().splitlines()
+summaries = [json.loads(l) for l in log if l.startswith("{")]
+assert len(summaries) == 2, summaries
+for name, s in zip(("ellipses484", "small"), summaries):
+    assert s["illegal"] == 0, s
+    for ext in ("vtu", "msh", "inp"):
+        m = meshio.read("%s/%s.%s" % (work, name, ext))
+        counts = {}
+        for b in m.cells:
+            counts[b.type] = counts.get(b.type, 0) + len(b.data)
+        assert len(m.points) == s["nodes"] and counts == {"triangle": s["triangles"], "quad": s["quads"]}, (name, ext)
+assert abs(summaries[1]["elements"] - 329) <= 0.15 * 329, summaries[1]
+PY
 for f in "$work"/*.json; do "$python" -c "import json,sys; json.load(open(sys.argv[1]))" "$f"; done
 for f in "$work"/*.svg; do "$python" -c "import sys,xml.dom.minidom as m; m.parse(sys.argv[1])" "$f"; done
+for f in "$work"/*.png "$work"/steps/*.png; do
+  "$python" -c "import sys; assert open(sys.argv[1],'rb').read(8) == b'\x89PNG\r\n\x1a\n'" "$f"
+done
+[ "$(ls "$work/steps" | wc -l)" -eq 8 ]
 grep -q "outputs in $work" "$work.log"
-echo "demo outputs open: $(ls "$work" | wc -l) files"
+echo "demo outputs open: $(find "$work" -type f | wc -l) files"

@@ -10,6 +10,7 @@
 // a one-line reason on stderr, and writes no file.
 #include "tool.h"
 
+#include <phasemesh/auto_skeleton.h>
 #include <phasemesh/grid_skeleton.h>
 #include <phasemesh/anneal.h>
 #include <phasemesh/fix_illegal_elements.h>
@@ -33,6 +34,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <unistd.h>
 
 namespace {
 
@@ -47,7 +49,7 @@ int fail(const std::string& reason, int status) {
 
 struct Grid_command {
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
+  Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
   Picture_options picture;
   std::size_t nx = 0, ny = 0;
   std::string triangles;
@@ -99,6 +101,109 @@ struct Grid_command {
       write_mesh(extension, out, mesh, labels, svg);
     });
     std::cout << summary(mesh, measures, phasemesh::domain_of(labels), seconds).dump() << std::endl;
+  }
+};
+
+/// Prints one line per step of auto_skeleton on stderr.
+/// Prints one line per step of auto_skeleton on stderr (when `show`) and
+/// keeps a picture of each step (when `pictures`).
+struct Progress_visitor : phasemesh::Auto_skeleton_visitor {
+  bool show = false;
+  bool pictures = false;
+  const phasemesh::Label_image* image = nullptr;
+  phasemesh::Svg_options svg;
+  std::vector<std::pair<std::string, std::string>> pngs; // file name, PNG bytes
+
+  void step(const phasemesh::Auto_step& s, const Mesh& mesh) {
+    if (show)
+      std::fprintf(stderr, "phasemesh: %-12s %8zu elements  homogeneity index %.4f  %.3f s\n", s.name.c_str(),
+                   s.elements, s.homogeneity_index, s.seconds);
+    if (pictures) {
+      std::ostringstream out;
+      if (svg.fill == phasemesh::Svg_fill::pixels) {
+        phasemesh::write_png(out, mesh, *image, svg);
+      } else { // the fills need the element measures of this step
+        Mesh measured = mesh;
+        measure(measured, phasemesh::Category_runs(*image));
+        phasemesh::write_png(out, measured, *image, svg);
+      }
+      std::string name = s.name;
+      std::replace(name.begin(), name.end(), ' ', '-');
+      char number[8];
+      std::snprintf(number, sizeof(number), "%02zu", pngs.size() + 1);
+      pngs.emplace_back(std::string(number) + "-" + name + ".png", out.str());
+    }
+  }
+};
+
+struct Auto_command {
+  Image_options image;
+  Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
+  Picture_options picture;
+  std::optional<double> maxscale, minscale;
+  double threshold = 0.9;
+  std::string units = "pixel";
+  unsigned int seed = 0;
+  std::string progress = "auto";
+  std::string step_pictures;
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("auto", "the automatic skeleton: grid at maxscale, refinement of heterogeneous "
+                                         "elements to minscale, snap refine, rationalize, smooth");
+    image.add_to(*c, true);
+    c->add_option("--maxscale", maxscale, "largest element size in --units (default 60 W / 484, W the image width)");
+    c->add_option("--minscale", minscale, "size at which refinement stops (default 20 W / 484)");
+    c->add_option("--threshold", threshold, "homogeneity below which an element is refined, in (0, 1] (default 0.9)");
+    c->add_option("--units", units, "units of the scales: pixel (default), physical or fractional");
+    c->add_option("--seed", seed, "random seed of rationalize and smooth (default 0)");
+    c->add_option("--progress", progress, "a line per step on stderr: auto (when stderr is a terminal), yes or no");
+    c->add_option("--step-pictures", step_pictures,
+                  "also write a PNG of the skeleton after each step into this existing folder "
+                  "(01-grid.png, 02-refine.png, ...)");
+    outputs.add_to(*c);
+    picture.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    const phasemesh::Svg_options svg = picture.svg();
+    outputs.check();
+    if (!step_pictures.empty() && !std::filesystem::is_directory(step_pictures))
+      throw phasemesh::Invalid_parameter("--step-pictures " + step_pictures + " is not an existing folder");
+    phasemesh::Units u = phasemesh::Units::pixel;
+    if (units == "physical") u = phasemesh::Units::physical;
+    else if (units == "fractional") u = phasemesh::Units::fractional;
+    else if (units != "pixel")
+      throw phasemesh::Invalid_parameter("unknown --units '" + units + "': use pixel, physical or fractional");
+    if (progress != "auto" && progress != "yes" && progress != "no")
+      throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
+    const phasemesh::Label_image labels = image.read();
+    const phasemesh::Domain domain = phasemesh::domain_of(labels);
+    const double width = u == phasemesh::Units::pixel ? double(domain.pixels_x)
+                         : u == phasemesh::Units::physical ? domain.width : 1.0;
+    const double max_scale = maxscale ? *maxscale : 60.0 * width / 484.0;
+    const double min_scale = minscale ? *minscale : std::min(max_scale, 20.0 * width / 484.0);
+    const phasemesh::Category_runs runs(labels);
+    namespace np = phasemesh::parameters;
+    const auto parameters = np::maxscale(max_scale).minscale(min_scale).threshold(threshold).units(u).random_seed(seed);
+    Mesh mesh;
+    Progress_visitor visitor;
+    visitor.show = progress == "yes" || (progress == "auto" && isatty(2));
+    visitor.pictures = !step_pictures.empty();
+    visitor.image = &labels;
+    visitor.svg = svg;
+    // seconds: the steps alone (the progress lines' measurements excluded)
+    const double seconds = visitor.show || visitor.pictures
+                               ? phasemesh::auto_skeleton(mesh, runs, parameters.visitor(std::ref(visitor))).seconds
+                               : phasemesh::auto_skeleton(mesh, runs, parameters).seconds;
+    const auto measures = measure(mesh, runs);
+    outputs.write([&](const std::string& extension, std::ostream& out) {
+      write_mesh(extension, out, mesh, labels, svg);
+    });
+    for (const auto& [name, bytes] : visitor.pngs)
+      phasemesh::internal::write_file_atomically((std::filesystem::path(step_pictures) / name).string(),
+                                                 [&](std::ostream& out) { out << bytes; });
+    std::cout << summary(mesh, measures, domain, seconds).dump() << std::endl;
   }
 };
 
@@ -159,7 +264,7 @@ inline std::vector<std::size_t> read_indices(const std::string& path) {
 /// refine and snap-refine.
 struct Refine_command {
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
+  Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
   Picture_options picture;
   std::string skeleton;
   std::string targets = "heterogeneous:0.9";
@@ -265,7 +370,7 @@ struct Node_mover_command {
   enum class Which { anneal, smooth, snap_nodes, snap_anneal, fix_illegal };
   Which which;
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
+  Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
   Picture_options picture;
   std::string skeleton;
   std::string targets = "all";
@@ -355,7 +460,7 @@ struct Topology_command {
   enum class Which { split_quads, merge_triangles, swap_edges, rationalize };
   Which which;
   Image_options image;
-  Outputs outputs{{"json", "vtu", "svg", "msh", "inp"}};
+  Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
   Picture_options picture;
   std::string skeleton, targets = "all", criterion = "average-energy", method = "geographic";
   double alpha = 0.3;
@@ -452,6 +557,8 @@ int main(int argc, char** argv) {
                ": finite-element meshes that follow the phases of a microstructure image"};
   app.require_subcommand(1);
   app.set_version_flag("--version", PHASEMESH_VERSION_STRING);
+  Auto_command automatic;
+  automatic.add_to(app);
   Grid_command grid;
   grid.add_to(app);
   Stats_command stats;

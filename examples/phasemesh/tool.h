@@ -11,6 +11,7 @@
 #include <phasemesh/io/fe_mesh.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
+#include <phasemesh/io/png_picture.h>
 #include <phasemesh/io/svg.h>
 #include <phasemesh/io/vtu.h>
 #include <phasemesh/label_image.h>
@@ -161,15 +162,20 @@ struct Skeleton_input {
 /// The --svg-fill option of subcommands that write pictures.
 struct Picture_options {
   std::string fill = "pixels";
+  double width_px = 800;
 
   void add_to(CLI::App& app) {
+    app.add_option("--picture-width", width_px, "width of .svg and .png pictures in pixels (default 800)");
     app.add_option("--svg-fill", fill,
-                   "what an .svg output paints under the edges: pixels (the image), categories "
+                   "what an .svg or .png output paints under the edges: pixels (the image), categories "
                    "(each element in its dominant category's colour) or homogeneity; default pixels");
   }
 
   phasemesh::Svg_options svg() const {
     phasemesh::Svg_options options;
+    if (!(width_px >= 1 && width_px <= 16384))
+      throw phasemesh::Invalid_parameter("--picture-width must be in [1, 16384]");
+    options.width_px = width_px;
     if (fill == "pixels") options.fill = phasemesh::Svg_fill::pixels;
     else if (fill == "categories") options.fill = phasemesh::Svg_fill::categories;
     else if (fill == "homogeneity") options.fill = phasemesh::Svg_fill::homogeneity;
@@ -190,6 +196,8 @@ inline void write_mesh(const std::string& extension, std::ostream& out, const Me
     phasemesh::write_vtu(out, mesh);
   else if (extension == "svg")
     phasemesh::write_svg(out, mesh, image, svg);
+  else if (extension == "png")
+    phasemesh::write_png(out, mesh, image, svg);
   else if (extension == "msh")
     phasemesh::write_gmsh(out, mesh);
   else if (extension == "inp")
