@@ -10,6 +10,11 @@ include(CMakePackageConfigHelpers)
 
 option(PHASEMESH_BUILD_EXAMPLES "Build the examples and the command-line tool" ON)
 option(PHASEMESH_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" OFF)
+option(PHASEMESH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PHASEMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(PHASEMESH_CCACHE ccache)

@@ -264,6 +264,39 @@ refuse "auto: threshold 0" auto "$data/small.ppm" --threshold 0 -o "$o"
 refuse "auto: unknown units" auto "$data/small.ppm" --units inches -o "$o"
 refuse "auto: step pictures folder missing" auto "$data/small.ppm" --step-pictures "$work/nowhere" -o "$o"
 refuse "auto: bad picture width" auto "$data/small.ppm" --picture-width 0 -o "$work/out/m.png"
+# corrupt files of our own: huge declared sizes, short data, NaN and out-of-range values in skeletons
+printf 'P5\n60000 60000\n255\n' > "$work/huge.pgm"
+printf 'P6\n4 4\n255\nabc' > "$work/short.ppm"
+printf 'P2\n2 2\n255\n1 2 -3 4\n' > "$work/negative.pgm"
+printf 'II*\000' > "$work/magic_only.tif"
+"$python" - "$m" "$work" <<'PY'
+import json, sys
+base = json.load(open(sys.argv[1])); work = sys.argv[2]
+def write(name, change):
+    j = json.loads(json.dumps(base)); change(j)
+    open(work + "/" + name, "w").write(json.dumps(j).replace("1e999", "NaN"))
+write("nan_node.json", lambda j: j["nodes"].__setitem__(3, [1e999, 0.0]))
+write("index_out_of_range.json", lambda j: j["elements"].__setitem__(0, [0, 1, 10, 9999]))
+write("negative_index.json", lambda j: j["elements"].__setitem__(0, [0, -1, 10, 9]))
+write("negative_size.json", lambda j: j["microstructure"].__setitem__("size", [-20, 20]))
+write("zero_pixels.json", lambda j: j["microstructure"].__setitem__("isize", [0, 150]))
+write("pentagon.json", lambda j: j["elements"].__setitem__(0, [0, 1, 2, 10, 9]))
+open(work + "/truncated.json", "w").write(open(sys.argv[1]).read()[:500])
+PY
+refuse "image declaring 3.6 G pixels in 19 bytes" grid "$work/huge.pgm" --nx 2 --ny 2 -o "$o"
+refuse "PPM with short data" grid "$work/short.ppm" --nx 2 --ny 2 -o "$o"
+refuse "PGM with a negative sample" grid "$work/negative.pgm" --nx 2 --ny 2 -o "$o"
+refuse "TIFF magic only" grid "$work/magic_only.tif" --nx 2 --ny 2 -o "$o"
+refuse "auto: corrupt image" auto "$work/truncated.png" -o "$o"
+for bad in nan_node index_out_of_range negative_index negative_size zero_pixels pentagon truncated; do
+  refuse "skeleton file: $bad" stats --image "$data/small_categories.pgm" --labels --skeleton "$work/$bad.json"
+  refuse "refine of skeleton file: $bad" refine --image "$data/small_categories.pgm" --labels --skeleton "$work/$bad.json" -o "$o"
+done
+refuse "refine: threshold above 1" refine --image "$data/small_categories.pgm" --labels --skeleton "$m" --targets heterogeneous:1.5 -o "$o"
+refuse "smooth: threshold 0" smooth $L --skeleton "$m" --targets heterogeneous:0 -o "$o"
+refuse "grid: option value missing" grid "$data/small.ppm" --nx -o "$o"
+refuse "auto: unknown option" auto "$data/small.ppm" --minscale 5 --finescale 2 -o "$o"
+refuse "auto: negative threshold" auto "$data/small.ppm" --threshold -0.2 -o "$o"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"

@@ -246,10 +246,19 @@ TEST_CASE("bad image files throw documented exceptions", "[image][errors]") {
       {"short.pgm", "P2\n2 2\n255\n1 2 3\n"},
       {"bad_bit.pbm", "P1\n2 1\n0 2\n"},
       {"no_space.pgm", "P5\n1 1\n255"},
+      {"declares_25M_pixels.pgm", "P5\n5000 5000\n255\n"}, // a 17-byte file cannot hold them
   };
   for (const auto& [name, text] : bad_pnm) {
     INFO(name);
     CHECK_THROWS_AS(phasemesh::read_label_image(dir.write(name, text)), phasemesh::Format_error);
+  }
+  // A 208-byte TIFF that declared 6 GB of pixels (found by fuzz/fuzz_tiff.cpp):
+  // refused before anything is allocated.
+  try {
+    phasemesh::read_label_image(test_data("fuzz-regressions/tiff_declares_6GB.tif"));
+    FAIL("no exception");
+  } catch (const phasemesh::Format_error& e) {
+    CHECK(std::string(e.what()).find("more than it can hold") != std::string::npos);
   }
   // The error says which file.
   try {

@@ -179,10 +179,9 @@ struct Auto_command {
       throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
     const phasemesh::Label_image labels = image.read();
     const phasemesh::Domain domain = phasemesh::domain_of(labels);
-    const double width = u == phasemesh::Units::pixel ? double(domain.pixels_x)
-                         : u == phasemesh::Units::physical ? domain.width : 1.0;
-    const double max_scale = maxscale ? *maxscale : 60.0 * width / 484.0;
-    const double min_scale = minscale ? *minscale : std::min(max_scale, 20.0 * width / 484.0);
+    const auto defaults = phasemesh::default_auto_scales(domain, u);
+    const double max_scale = maxscale ? *maxscale : defaults.first;
+    const double min_scale = minscale ? *minscale : std::min(max_scale, defaults.second);
     const phasemesh::Category_runs runs(labels);
     namespace np = phasemesh::parameters;
     const auto parameters = np::maxscale(max_scale).minscale(min_scale).threshold(threshold).units(u).random_seed(seed);

@@ -21,6 +21,7 @@
 #ifndef PHASEMESH_ANNEAL_H
 #define PHASEMESH_ANNEAL_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 
 namespace phasemesh {
@@ -28,6 +29,7 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using FT = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel::FT;
   return internal::run_node_mover("anneal", mesh, runs, np, true, [&](auto& mover, internal::Random& random, const auto& p) {
     if (!(p.delta > 0) || !std::isfinite(p.delta)) throw Invalid_parameter("delta must be a finite number > 0 (pixels)");

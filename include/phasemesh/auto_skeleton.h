@@ -37,8 +37,9 @@
 //   60 W / 484 (the paper's 60 pixels on its 484-pixel-wide images, scaled
 //   to the image's width W in those units);
 // - minscale: double in (0, maxscale], the size at which refinement stops;
-//   default 20 W / 484; it must be at least 1/16 of a pixel (finer
-//   refinement is refused rather than allowed to exhaust memory);
+//   default 20 W / 484 (at least 1/16 pixel, at most maxscale); it must be at
+//   least 1/16 of a pixel (finer refinement is refused rather than allowed
+//   to exhaust memory);
 // - threshold: double in (0, 1], the homogeneity below which an element is
 //   refined; default 0.9;
 // - units: Units::pixel (default), Units::physical or Units::fractional
@@ -189,6 +190,17 @@ inline Auto_grid auto_grid(const Domain& domain, double maxscale, double minscal
   return g;
 }
 
+/// The default scales of auto_skeleton for `domain` in `units`: maxscale =
+/// 60 W / 484 and minscale = 20 W / 484 (W the domain's width in those
+/// units), minscale raised to 1/16 pixel on images narrower than 25 pixels.
+inline std::pair<double, double> default_auto_scales(const Domain& domain, Units units) {
+  const double sx = units == Units::pixel ? double(domain.pixels_x) : units == Units::physical ? domain.width : 1.0;
+  const double sy = units == Units::pixel ? double(domain.pixels_y) : units == Units::physical ? domain.height : 1.0;
+  const double pixel = std::min(sx / double(domain.pixels_x), sy / double(domain.pixels_y));
+  const double maxscale = 60.0 * sx / 484.0;
+  return {maxscale, std::min(maxscale, std::max(20.0 * sx / 484.0, pixel / 16))};
+}
+
 namespace internal {
 
 template <class Visitor, class Mesh>
@@ -211,9 +223,9 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
 
   const Domain& domain = runs.domain();
   const Units units = choose_parameter(get_parameter(np, internal_np::units), Units::pixel);
-  const double width = units == Units::pixel ? double(domain.pixels_x) : units == Units::physical ? domain.width : 1.0;
-  const double maxscale = choose_parameter(get_parameter(np, internal_np::maxscale), 60.0 * width / 484.0);
-  const double minscale = choose_parameter(get_parameter(np, internal_np::minscale), 20.0 * width / 484.0);
+  const std::pair<double, double> defaults = default_auto_scales(domain, units);
+  const double maxscale = choose_parameter(get_parameter(np, internal_np::maxscale), defaults.first);
+  const double minscale = choose_parameter(get_parameter(np, internal_np::minscale), std::min(maxscale, defaults.second));
   const double threshold = choose_parameter(get_parameter(np, internal_np::threshold), 0.9);
   const Auto_steps steps = choose_parameter(get_parameter(np, internal_np::auto_steps), Auto_steps());
   const unsigned int seed = static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u));

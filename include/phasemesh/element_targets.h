@@ -3,6 +3,7 @@
 #ifndef PHASEMESH_ELEMENT_TARGETS_H
 #define PHASEMESH_ELEMENT_TARGETS_H
 
+#include <phasemesh/exceptions.h>
 #include <cstddef>
 #include <vector>
 
@@ -26,6 +27,15 @@ struct Element_targets {
   /// Elements with shape energy > threshold (OOF2: 0.4).
   static Element_targets badly_shaped_elements(double threshold = 0.4) {
     return {Kind::badly_shaped_elements, threshold, {}};
+  }
+
+  /// Throws Invalid_parameter for a homogeneity threshold outside (0, 1] or
+  /// a shape-energy threshold outside [0, 1].
+  void check() const {
+    if (kind == Kind::heterogeneous_elements && !(threshold > 0 && threshold <= 1))
+      throw Invalid_parameter("the homogeneity threshold of the element targets must be in (0, 1]");
+    if (kind == Kind::badly_shaped_elements && !(threshold >= 0 && threshold <= 1))
+      throw Invalid_parameter("the shape-energy threshold of the element targets must be in [0, 1]");
   }
 };
 

@@ -16,6 +16,7 @@
 #ifndef PHASEMESH_FIX_ILLEGAL_ELEMENTS_H
 #define PHASEMESH_FIX_ILLEGAL_ELEMENTS_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 
 namespace phasemesh {
@@ -34,6 +35,7 @@ struct Fix_illegal_report {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Fix_illegal_report fix_illegal_elements(Mesh& mesh, const Category_runs& runs,
                                         const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using Face = typename Mesh::Face_index;
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));

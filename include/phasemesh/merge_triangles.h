@@ -14,6 +14,7 @@
 #ifndef PHASEMESH_MERGE_TRIANGLES_H
 #define PHASEMESH_MERGE_TRIANGLES_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/topology_change.h>
 
 #include <set>
@@ -23,6 +24,7 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report merge_triangles(Mesh& mesh, const Category_runs& runs,
                                 const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Face = typename Mesh::Face_index;
   return internal::two_element_pass("merge_triangles", mesh, runs, np, [&](auto& mover, Face f, const std::set<Face>& processed) {
     std::vector<internal::Two_element_change<Mesh>> candidates;

@@ -12,7 +12,9 @@
 // three as no-ops; a visitor derives from it and hides what it needs (the
 // calls are resolved at compile time). Pass it by value, or as
 // std::ref(visitor) to keep its state in your object. A visitor that throws
-// stops the modifier; the mesh is then valid but may be partly modified.
+// stops the modifier, and the mesh is restored to what it was before the
+// call (every modifier gives the strong guarantee, phasemesh/internal/
+// rollback.h; property map handles must then be fetched again).
 #ifndef PHASEMESH_MODIFIER_VISITOR_H
 #define PHASEMESH_MODIFIER_VISITOR_H
 

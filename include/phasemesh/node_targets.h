@@ -38,6 +38,12 @@ struct Node_targets {
   static Node_targets heterogeneous_elements(double threshold = 0.9) {
     return {Kind::heterogeneous_elements, threshold, {}};
   }
+
+  /// Throws Invalid_parameter for a homogeneity threshold outside (0, 1].
+  void check() const {
+    if (kind == Kind::heterogeneous_elements && !(threshold > 0 && threshold <= 1))
+      throw Invalid_parameter("the homogeneity threshold of the node targets must be in (0, 1]");
+  }
 };
 
 /// How many iterations Anneal and Smooth run.

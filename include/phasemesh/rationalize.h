@@ -38,6 +38,7 @@
 #ifndef PHASEMESH_RATIONALIZE_H
 #define PHASEMESH_RATIONALIZE_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/local_change.h>
 #include <phasemesh/split_quads.h>
 
@@ -239,6 +240,7 @@ private:
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
                             const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;

@@ -22,7 +22,10 @@
 //    Large) subdivides the element; where a rule offers candidates, the one
 //    with the lowest energy alpha (1 - sum A H / sum A) + (1 - alpha)
 //    mean(shape energy) among the legal ones wins, and a later one must be
-//    lower by more than 1e-10. Most Large rules also try every way of
+//    lower by more than 1e-10. If no candidate of an element is legal (a
+//    very thin element whose new nodes round off its sides), the element's
+//    segments lose their marks and the subdivision is made again without
+//    them, so that Refine never makes an illegal element. Most Large rules also try every way of
 //    splitting their quads into two triangles (OOF2's theVeryBest). The
 //    tables are OOF2's (phasemesh/internal/refine/rule_tables.h). New nodes on a segment are made once and shared; a node on
 //    a side of the domain keeps the side's coordinate exactly.
@@ -38,12 +41,14 @@
 // - alpha: double in [0, 1], default 0.3 (OOF2's GUI default);
 // - geom_traits.
 // Throws Invalid_parameter (the mesh untouched) for alpha outside [0, 1], a
-// negative or non-finite minlength or threshold, a selected element that
+// negative or non-finite minlength, a homogeneity threshold outside (0, 1]
+// or an aspect-ratio threshold below 1, a selected element that
 // does not exist, or a mesh whose domain differs from the image's;
 // Invalid_skeleton if a face is not a triangle or quad.
 #ifndef PHASEMESH_REFINE_H
 #define PHASEMESH_REFINE_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/category_runs.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/refine/refine_worker.h>
@@ -55,6 +60,7 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Refine_report refine(Mesh& mesh, const Category_runs& runs,
                      const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Point = typename Mesh::Point;

@@ -23,6 +23,11 @@
 #include <phasemesh/internal/property_maps.h>
 
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/number_utils.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
 
 #include <cstdint>
 #include <limits>
@@ -107,6 +112,33 @@ std::size_t number_of_faces_of_degree(const Mesh& mesh, std::size_t degree) {
     if (mesh.degree(f) == degree) ++n;
   return n;
 }
+
+namespace internal {
+
+/// Throws Invalid_parameter unless the nodes of `mesh` span exactly the
+/// domain [0, W] x [0, H] (within a relative 1e-9): a mesh made for an image
+/// of another size, or with another physical size, is refused before a
+/// modifier touches it.
+template <class Mesh>
+void check_mesh_fits_domain(const Mesh& mesh, const Domain& domain) {
+  if (mesh.number_of_vertices() == 0) throw Invalid_parameter("the skeleton is empty");
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (auto v : mesh.vertices()) {
+    const double x = CGAL::to_double(mesh.point(v).x()), y = CGAL::to_double(mesh.point(v).y());
+    x0 = std::min(x0, x);
+    y0 = std::min(y0, y);
+    x1 = std::max(x1, x);
+    y1 = std::max(y1, y);
+  }
+  const double tx = 1e-9 * domain.width, ty = 1e-9 * domain.height;
+  if (!(std::abs(x0) <= tx && std::abs(y0) <= ty && std::abs(x1 - domain.width) <= tx &&
+        std::abs(y1 - domain.height) <= ty))
+    throw Invalid_parameter("the skeleton spans [" + std::to_string(x0) + ", " + std::to_string(x1) + "] x [" +
+                            std::to_string(y0) + ", " + std::to_string(y1) + "], not the image's domain [0, " +
+                            std::to_string(domain.width) + "] x [0, " + std::to_string(domain.height) + "]");
+}
+
+} // namespace internal
 
 } // namespace phasemesh
 

@@ -11,6 +11,7 @@
 #ifndef PHASEMESH_SMOOTH_H
 #define PHASEMESH_SMOOTH_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 
 namespace phasemesh {
@@ -18,6 +19,7 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report smooth(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   return internal::run_node_mover("smooth", mesh, runs, np, true, [](auto& mover, internal::Random&, const auto&) {
     return [&mover](auto v) {
       return std::vector<typename std::decay_t<decltype(mover)>::Moves>{{{v, mover.neighbour_average(v)}}};

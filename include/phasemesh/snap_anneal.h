@@ -13,6 +13,7 @@
 #ifndef PHASEMESH_SNAP_ANNEAL_H
 #define PHASEMESH_SNAP_ANNEAL_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/snap_nodes.h>
 
 namespace phasemesh {
@@ -20,6 +21,7 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report snap_anneal(Mesh& mesh, const Category_runs& runs,
                              const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   return internal::run_node_mover("snap_anneal", mesh, runs, np, false, [](auto& mover, internal::Random&, const auto&) {
     return [&mover](auto v) {
       std::vector<typename std::decay_t<decltype(mover)>::Moves> trials;

@@ -21,6 +21,7 @@
 #ifndef PHASEMESH_SNAP_NODES_H
 #define PHASEMESH_SNAP_NODES_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 #include <phasemesh/transition_points.h>
 
@@ -53,6 +54,7 @@ std::vector<typename Mover::Point> snap_candidates(Mover& mover, typename Mover:
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report snap_nodes(Mesh& mesh, const Category_runs& runs,
                             const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using Vertex = typename Mesh::Vertex_index;
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));

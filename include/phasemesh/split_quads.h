@@ -22,6 +22,7 @@
 #ifndef PHASEMESH_SPLIT_QUADS_H
 #define PHASEMESH_SPLIT_QUADS_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/acceptance_criteria.h>
 #include <phasemesh/element_targets.h>
 #include <phasemesh/internal/node_mover.h>
@@ -84,10 +85,12 @@ template <class NamedParameters>
 Topology_parameters topology_parameters(const NamedParameters& np) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
-  return Topology_parameters{
+  Topology_parameters p{
       choose_parameter(get_parameter(np, internal_np::element_targets), Element_targets::all_elements()),
       criterion_parameter(np),
       static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u))};
+  p.targets.check();
+  return p;
 }
 
 } // namespace internal
@@ -95,6 +98,7 @@ Topology_parameters topology_parameters(const NamedParameters& np) {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
                             const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;

@@ -22,6 +22,7 @@
 #ifndef PHASEMESH_SWAP_EDGES_H
 #define PHASEMESH_SWAP_EDGES_H
 
+#include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/topology_change.h>
 
 #include <set>
@@ -31,6 +32,7 @@ namespace phasemesh {
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report swap_edges(Mesh& mesh, const Category_runs& runs,
                            const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using FT = typename Kernel::FT;
   using Face = typename Mesh::Face_index;

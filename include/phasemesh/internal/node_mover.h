@@ -59,6 +59,7 @@ public:
     : mesh_(mesh), runs_(runs), gt_(gt), criterion_(criterion), pinned_(pinned_map(mesh)),
       mobility_(mobility_map(mesh)) {
     criterion.check();
+    check_mesh_fits_domain(mesh, runs.domain());
     cache_.resize(mesh.num_faces() + mesh.number_of_removed_faces());
   }
 
@@ -425,6 +426,7 @@ Node_mover_parameters node_mover_parameters(const NamedParameters& np) {
       choose_parameter(get_parameter(np, internal_np::delta), 1.0),
       static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u))};
   p.control.check();
+  p.targets.check();
   return p;
 }
 

@@ -99,7 +99,7 @@ inline Raw_image decode_png(const unsigned char* data, std::size_t size) {
   Png_header header{};
   if (!png_read_header_guarded(png, info, &header))
     throw Format_error(std::string("invalid PNG file: ") + state.message);
-  check_decoded_size("PNG", header.width, header.height);
+  check_decoded_size("PNG", header.width, header.height, size);
   if ((header.bit_depth != 8 && header.bit_depth != 16) || header.channels < 1 ||
       header.channels > 4)
     throw Format_error("unsupported PNG sample layout");

@@ -31,7 +31,7 @@ public:
     Raw_image image;
     image.width = header_number("width");
     image.height = header_number("height");
-    check_decoded_size("PNM", image.width, image.height);
+    check_decoded_size("PNM", image.width, image.height, size_);
     const bool bitmap = kind == 1 || kind == 4;
     image.max_value = bitmap ? 1u : unsigned(header_number("maxval"));
     if (image.max_value < 1 || image.max_value > 65535)

@@ -25,8 +25,17 @@ struct Raw_image {
   std::vector<std::uint16_t> samples;
 };
 
-/// Throws Format_error unless a decoded header's sizes are acceptable.
-inline void check_decoded_size(const char* format, std::size_t width, std::size_t height) {
+/// The most pixels a file may declare per byte of its size (beyond the first
+/// 2^20 pixels): no lossless coder of these formats packs more (deflate's
+/// ratio is at most about 1032 : 1, times 8 pixels per byte at 1 bit).
+constexpr std::size_t max_pixels_per_file_byte = 8192;
+
+/// Throws Format_error unless a decoded header's sizes are acceptable: not
+/// zero, within max_image_side and max_image_pixels, and not more than
+/// 2^20 + max_pixels_per_file_byte * file_size pixels (a small file that
+/// declares a huge image is refused before anything is allocated).
+inline void check_decoded_size(const char* format, std::size_t width, std::size_t height,
+                               std::size_t file_size) {
   if (width == 0 || height == 0)
     throw Format_error(std::string(format) + " image has no pixels (" + std::to_string(width) +
                        " x " + std::to_string(height) + ")");
@@ -35,6 +44,10 @@ inline void check_decoded_size(const char* format, std::size_t width, std::size_
                        std::to_string(height) + " pixels is larger than phasemesh accepts (" +
                        std::to_string(max_image_side) + " per side, " +
                        std::to_string(max_image_pixels) + " in all)");
+  if (width * height > (std::size_t(1) << 20) + max_pixels_per_file_byte * file_size)
+    throw Format_error(std::string(format) + " file of " + std::to_string(file_size) + " bytes declares " +
+                       std::to_string(width) + " x " + std::to_string(height) +
+                       " pixels, more than it can hold: the file is corrupt");
 }
 
 } // namespace internal

@@ -111,7 +111,7 @@ inline Raw_image decode_tiff(const unsigned char* data, std::size_t size) {
   TIFFGetFieldDefaulted(tif.get(), TIFFTAG_PLANARCONFIG, &planar);
   if (!TIFFGetField(tif.get(), TIFFTAG_PHOTOMETRIC, &photometric))
     photometric = samples_per_pixel >= 3 ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK;
-  check_decoded_size("TIFF", width, height);
+  check_decoded_size("TIFF", width, height, size);
 
   Raw_image image;
   image.width = width;

@@ -127,10 +127,15 @@ public:
     : mesh_(mesh), runs_(runs), gt_(gt), targets_(targets), divider_(divider),
       minlength_(minlength), rule_set_(rules), alpha_(alpha) {
     if (!(alpha >= 0 && alpha <= 1)) throw Invalid_parameter("alpha must be in [0, 1]");
+    check_mesh_fits_domain(mesh, runs.domain());
     if (!(minlength >= 0) || !std::isfinite(minlength))
       throw Invalid_parameter("minlength must be a finite number >= 0 (in pixels)");
-    if (!std::isfinite(targets.threshold) || targets.threshold < 0)
-      throw Invalid_parameter("the target threshold must be a finite number >= 0");
+    using Kind = Refinement_targets::Kind;
+    if ((targets.kind == Kind::heterogeneous_elements || targets.kind == Kind::heterogeneous_segments) &&
+        !(targets.threshold > 0 && targets.threshold <= 1))
+      throw Invalid_parameter("the homogeneity threshold of the targets must be in (0, 1]");
+    if (targets.kind == Kind::badly_shaped_elements && !(targets.threshold >= 1 && std::isfinite(targets.threshold)))
+      throw Invalid_parameter("the aspect-ratio threshold of the targets must be a finite number >= 1");
   }
 
   Refine_report run() {
@@ -140,12 +145,38 @@ public:
     report.nodes_before = points_.size();
     mark();
     if (divider_ == Refinement_divider::transition_points)
-      for (auto& [key, m] : marks_) reduce(m.fractions);
-    build(report);
+      for (auto& [key, m] : marks_) {
+        drop_degenerate(m.fractions);
+        reduce(m.fractions);
+      }
+    // An element none of whose candidates is legal (a thin one, with new
+    // nodes rounded off its sides) is not refined: its segments lose their
+    // marks and the subdivision starts again (rare; at most once per element).
+    const std::size_t old_nodes = points_.size();
+    for (std::size_t attempt = 0;; ++attempt) {
+      try {
+        build(report);
+        break;
+      } catch (const Unrefinable& u) {
+        if (attempt > elements_.size()) throw Invalid_skeleton("refinement failed: no legal subdivision");
+        const auto& n = elements_[u.element];
+        for (std::size_t k = 0; k < n.size(); ++k) {
+          const auto found = marks_.find(key_of(n[k], n[(k + 1) % n.size()]));
+          if (found != marks_.end()) found->second.fractions.clear();
+        }
+        points_.resize(old_nodes);
+        edge_nodes_.clear();
+        report.elements_refined = 0;
+      }
+    }
     return report;
   }
 
 private:
+  struct Unrefinable {
+    std::size_t element;
+  };
+
   // ---- the old skeleton, as node positions and element node lists --------
   void load() {
     std::vector<std::size_t> index(mesh_.num_vertices() + mesh_.number_of_removed_vertices());
@@ -242,6 +273,20 @@ private:
     merged.insert(merged.end(), F.begin() + long(i), F.end());
     merged.insert(merged.end(), G.begin() + long(j), G.end());
     found->second = Marks{a, b, merged}; // in the second element's direction
+  }
+
+  // A transition point at an end of its segment, or at another one, would
+  // make a child of zero area (possible with minlength 0 only): dropped.
+  static void drop_degenerate(std::vector<FT>& f) {
+    constexpr double eps = 1e-9;
+    std::vector<FT> kept;
+    for (const FT& x : f) {
+      const double d = CGAL::to_double(x);
+      if (d <= eps || d >= 1 - eps) continue;
+      if (!kept.empty() && d - CGAL::to_double(kept.back()) <= eps) continue;
+      kept.push_back(x);
+    }
+    f = std::move(kept);
   }
 
   // The most even pair of marks (rules 10.9).
@@ -347,8 +392,8 @@ private:
     if (made == edge_nodes_.end()) {
       std::vector<std::size_t> nodes;
       if (found != marks_.end()) {
-        const Point& pu = points_[found->second.from];
-        const Point& pv = points_[found->second.to];
+        const Point pu = points_[found->second.from]; // copies: new_node() grows points_
+        const Point pv = points_[found->second.to];
         for (const FT& f : found->second.fractions) {
           // A coordinate the two ends share (a side of the domain) is copied.
           const FT x = pu.x() == pv.x() ? pu.x() : FT((FT(1) - f) * pu.x() + f * pv.x());
@@ -398,6 +443,18 @@ private:
   }
 
   // The candidate energy of rules 5.
+  bool candidate_legal(const Rule_candidate& c, const std::vector<std::size_t>& corner,
+                       const std::vector<std::vector<std::size_t>>& edge, const Point& centre) const {
+    const std::vector<Point> interior = interior_points(c, corner, edge, centre);
+    std::vector<Point> p;
+    for (const auto& child : c.children) {
+      p.clear();
+      for (const Rule_label& l : child) p.push_back(label_point(l, corner, edge, centre, interior));
+      if (is_illegal_polygon(p.data(), p.size(), gt_)) return false;
+    }
+    return true;
+  }
+
   std::optional<double> candidate_energy(const Rule_candidate& c, const std::vector<std::size_t>& corner,
                                          const std::vector<std::vector<std::size_t>>& edge,
                                          const Point& centre, bool homogeneous_parent) const {
@@ -471,16 +528,17 @@ private:
             choice = c;
           }
         }
-        if (!choice)
-          throw Invalid_skeleton("refinement failed: no legal subdivision of element " + std::to_string(e) +
-                                 " (signature " + signature + ")");
+        if (!choice) throw Unrefinable{e};
         chosen = *choice;
+      } else if (N == 3 ? m[0] + m[1] + m[2] > 0 : m[0] + m[1] + m[2] + m[3] > 0) {
+        if (!candidate_legal(candidates[0], corner, edge, centre)) throw Unrefinable{e};
       }
       const Rule_candidate& candidate = candidates[chosen];
-      // Interior nodes of the chosen candidate only.
+      // Interior nodes of the chosen candidate only, and only those its
+      // children use (a signature's rows share one list of points, and not
+      // every row uses them all: Large 2222, 2221).
       std::vector<Point> interior = interior_points(candidate, corner, edge, centre);
-      std::vector<std::size_t> interior_ids;
-      for (const Point& p : interior) interior_ids.push_back(new_node(p));
+      std::vector<std::optional<std::size_t>> interior_ids(interior.size());
       std::optional<std::size_t> centre_id;
       for (const auto& child : candidate.children) {
         std::vector<std::size_t> ids;
@@ -488,7 +546,12 @@ private:
           switch (l.kind) {
           case Rule_label::corner: ids.push_back(corner[std::size_t(l.index)]); break;
           case Rule_label::edge: ids.push_back(edge[std::size_t(l.index)][std::size_t(l.which)]); break;
-          case Rule_label::point: ids.push_back(interior_ids[std::size_t(l.index)]); break;
+          case Rule_label::point: {
+            auto& id = interior_ids[std::size_t(l.index)];
+            if (!id) id = new_node(interior[std::size_t(l.index)]);
+            ids.push_back(*id);
+            break;
+          }
           case Rule_label::centre:
             if (!centre_id) centre_id = new_node(centre);
             ids.push_back(*centre_id);

@@ -1,0 +1,6 @@
+// fuzz/fuzz_pnm.cpp -- libFuzzer target: the pnm reader (scripts/fuzz runs it).
+#include "fuzz_image.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return fuzz_image(data, size, phasemesh::internal::decode_pnm);
+}
