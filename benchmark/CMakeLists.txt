@@ -14,3 +14,11 @@ target_compile_definitions(bench_refine PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_
 add_executable(bench_anneal bench_anneal.cpp)
 target_link_libraries(bench_anneal PRIVATE phasemesh::io benchmark::benchmark)
 target_compile_definitions(bench_anneal PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+
+add_executable(bench_auto bench_auto.cpp)
+target_link_libraries(bench_auto PRIVATE phasemesh::io benchmark::benchmark)
+target_compile_definitions(bench_auto PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+
+# phasemesh's Auto against CGAL Mesh_2 (a plain program: one CSV row per run)
+add_executable(compare_mesh2 compare_mesh2.cpp)
+target_link_libraries(compare_mesh2 PRIVATE phasemesh::io)

@@ -21,7 +21,15 @@ endif()
 target_compile_definitions(phasemesh_tests PRIVATE
   PHASEMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
-add_test(NAME unit_tests COMMAND phasemesh_tests)
+if(PHASEMESH_SANITIZE)
+  # Under the sanitizers (about 10x slower) the Epeck instances are left out:
+  # they run the same code as Epick and Simple_cartesian with another number
+  # type, and would triple the time; 300 random sequences instead of 1,000.
+  add_test(NAME unit_tests COMMAND phasemesh_tests "~*Epeck*")
+  set_tests_properties(unit_tests PROPERTIES ENVIRONMENT "PHASEMESH_LONG_TESTS=300")
+else()
+  add_test(NAME unit_tests COMMAND phasemesh_tests)
+endif()
 
 # Every header compiles on its own (and twice: include guards).
 file(GLOB_RECURSE PHASEMESH_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
