@@ -153,13 +153,8 @@ void write_png(std::ostream& out, const Mesh& mesh, const ImageSamplingTraits& i
   check_domain(domain);
   if (!(options.width_px >= 1 && options.width_px <= 16384))
     throw Invalid_parameter("the picture width must be in [1, 16384] pixels");
-  const auto category = internal::find_property_map<Face, int>(mesh, "f:category");
-  const auto homogeneity = internal::find_property_map<Face, double>(mesh, "f:homogeneity");
-  if (options.fill == Svg_fill::categories && !category)
-    throw Invalid_parameter("a picture filled by category needs the element categories (f:category)");
-  if (options.fill == Svg_fill::homogeneity && !homogeneity)
-    throw Invalid_parameter("a picture filled by homogeneity needs the element homogeneities (f:homogeneity)");
   const std::vector<std::uint32_t> colours = internal::category_colours(image, options.use_image_colours);
+  const internal::Element_fills<Mesh> fill_of(mesh, options, colours, "a picture");
   const std::size_t width = std::size_t(std::lround(options.width_px));
   const double scale = double(width) / domain.width;
   const std::size_t height = std::max<std::size_t>(1, std::size_t(std::lround(domain.height * scale)));
@@ -183,14 +178,7 @@ void write_png(std::ostream& out, const Mesh& mesh, const ImageSamplingTraits& i
   } else {
     std::vector<std::pair<double, double>> polygon;
     for (Face f : mesh.faces()) {
-      std::uint32_t rgb = 0x808080;
-      if (options.fill == Svg_fill::homogeneity) {
-        rgb = internal::homogeneity_colour(get(*homogeneity, f));
-      } else {
-        const int c = get(*category, f);
-        if (c >= 0)
-          rgb = std::size_t(c) < colours.size() ? colours[std::size_t(c)] : internal::palette_colour(std::size_t(c));
-      }
+      const std::uint32_t rgb = fill_of(f);
       polygon.clear();
       for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
         polygon.emplace_back(px(CGAL::to_double(mesh.point(v).x())), py(CGAL::to_double(mesh.point(v).y())));

@@ -121,25 +121,47 @@ inline Svg_frame svg_begin(std::ostream& out, const Domain& domain, const Svg_op
   return frame;
 }
 
+/// The fill colour of each element of a picture (Svg_fill::categories or
+/// homogeneity), from the maps compute_homogeneity or assign_element_measures
+/// write. Throws Invalid_parameter, naming `picture`, when a map is missing.
+template <class Mesh>
+class Element_fills {
+  using Face = typename Mesh::Face_index;
+
+public:
+  Element_fills(const Mesh& mesh, const Svg_options& options, const std::vector<std::uint32_t>& colours,
+                const std::string& picture)
+    : fill_(options.fill), colours_(colours),
+      category_(internal::find_property_map<Face, int>(mesh, "f:category")),
+      homogeneity_(internal::find_property_map<Face, double>(mesh, "f:homogeneity")) {
+    if (fill_ == Svg_fill::categories && !category_)
+      throw Invalid_parameter(picture + " filled by category needs the element categories (f:category)");
+    if (fill_ == Svg_fill::homogeneity && !homogeneity_)
+      throw Invalid_parameter(picture + " filled by homogeneity needs the element homogeneities (f:homogeneity)");
+  }
+
+  std::uint32_t operator()(Face f) const {
+    if (fill_ == Svg_fill::homogeneity) return homogeneity_colour(get(*homogeneity_, f));
+    const int c = get(*category_, f);
+    if (c < 0) return 0x808080; // illegal
+    return std::size_t(c) < colours_.size() ? colours_[std::size_t(c)] : palette_colour(std::size_t(c));
+  }
+
+private:
+  Svg_fill fill_;
+  const std::vector<std::uint32_t>& colours_;
+  decltype(internal::find_property_map<Face, int>(std::declval<const Mesh&>(), "")) category_;
+  decltype(internal::find_property_map<Face, double>(std::declval<const Mesh&>(), "")) homogeneity_;
+};
+
 template <class Mesh>
 void svg_element_fills(std::ostream& out, const Mesh& mesh, const Svg_frame& frame,
                        const Svg_options& options, const std::vector<std::uint32_t>& colours) {
   using Face = typename Mesh::Face_index;
-  const auto category = internal::find_property_map<Face, int>(mesh, "f:category");
-  const auto homogeneity = internal::find_property_map<Face, double>(mesh, "f:homogeneity");
-  if (options.fill == Svg_fill::categories && !category)
-    throw Invalid_parameter("an SVG filled by category needs the element categories (f:category)");
-  if (options.fill == Svg_fill::homogeneity && !homogeneity)
-    throw Invalid_parameter("an SVG filled by homogeneity needs the element homogeneities (f:homogeneity)");
+  const Element_fills<Mesh> fill_of(mesh, options, colours, "an SVG");
   out << "<g stroke=\"none\">\n";
   for (Face f : mesh.faces()) {
-    std::uint32_t rgb = 0x808080;
-    if (options.fill == Svg_fill::homogeneity) {
-      rgb = homogeneity_colour(get(*homogeneity, f));
-    } else {
-      const int c = get(*category, f);
-      if (c >= 0) rgb = std::size_t(c) < colours.size() ? colours[std::size_t(c)] : palette_colour(std::size_t(c));
-    }
+    const std::uint32_t rgb = fill_of(f);
     out << "<path fill=\"" << svg_colour(rgb) << "\" d=\"";
     char command = 'M';
     for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
