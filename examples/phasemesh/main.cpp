@@ -111,6 +111,7 @@ struct Progress_visitor : phasemesh::Auto_skeleton_visitor {
   bool show = false;
   bool pictures = false;
   const phasemesh::Label_image* image = nullptr;
+  const phasemesh::Category_runs* runs = nullptr;
   phasemesh::Svg_options svg;
   std::vector<std::pair<std::string, std::string>> pngs; // file name, PNG bytes
 
@@ -124,7 +125,7 @@ struct Progress_visitor : phasemesh::Auto_skeleton_visitor {
         phasemesh::write_png(out, mesh, *image, svg);
       } else { // the fills need the element measures of this step
         Mesh measured = mesh;
-        measure(measured, phasemesh::Category_runs(*image));
+        measure(measured, *runs);
         phasemesh::write_png(out, measured, *image, svg);
       }
       std::string name = s.name;
@@ -190,6 +191,7 @@ struct Auto_command {
     visitor.show = progress == "yes" || (progress == "auto" && isatty(2));
     visitor.pictures = !step_pictures.empty();
     visitor.image = &labels;
+    visitor.runs = &runs;
     visitor.svg = svg;
     // seconds: the steps alone (the progress lines' measurements excluded)
     const double seconds = visitor.show || visitor.pictures

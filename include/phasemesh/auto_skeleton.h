@@ -156,6 +156,18 @@ struct Auto_skeleton_report {
   double seconds = 0; ///< the sum of the steps' times
 };
 
+/// The extent of `domain` in `units` along x and y, and the size of a pixel
+/// (the smaller side) in those units.
+struct Domain_extent {
+  double x, y, pixel;
+};
+
+inline Domain_extent extent_in(const Domain& domain, Units units) {
+  const double x = units == Units::pixel ? double(domain.pixels_x) : units == Units::physical ? domain.width : 1.0;
+  const double y = units == Units::pixel ? double(domain.pixels_y) : units == Units::physical ? domain.height : 1.0;
+  return {x, y, std::min(x / double(domain.pixels_x), y / double(domain.pixels_y))};
+}
+
 /// The grid and the number of refinements auto_skeleton uses (section 2.2).
 struct Auto_grid {
   std::size_t x_elements = 1, y_elements = 1, refinements = 0;
@@ -168,9 +180,8 @@ inline Auto_grid auto_grid(const Domain& domain, double maxscale, double minscal
   if (!(maxscale > 0) || !std::isfinite(maxscale) || !(minscale > 0) || !std::isfinite(minscale))
     throw Invalid_parameter("maxscale and minscale must be finite and > 0");
   if (minscale > maxscale) throw Invalid_parameter("minscale must not exceed maxscale");
-  const double sx = units == Units::pixel ? double(domain.pixels_x) : units == Units::physical ? domain.width : 1.0;
-  const double sy = units == Units::pixel ? double(domain.pixels_y) : units == Units::physical ? domain.height : 1.0;
-  const double pixel = std::min(sx / double(domain.pixels_x), sy / double(domain.pixels_y));
+  const Domain_extent e = extent_in(domain, units);
+  const double sx = e.x, sy = e.y, pixel = e.pixel;
   if (minscale < pixel / 16)
     throw Invalid_parameter("minscale must be at least 1/16 of a pixel (" + std::to_string(pixel / 16) +
                             " in these units)");
@@ -194,11 +205,9 @@ inline Auto_grid auto_grid(const Domain& domain, double maxscale, double minscal
 /// 60 W / 484 and minscale = 20 W / 484 (W the domain's width in those
 /// units), minscale raised to 1/16 pixel on images narrower than 25 pixels.
 inline std::pair<double, double> default_auto_scales(const Domain& domain, Units units) {
-  const double sx = units == Units::pixel ? double(domain.pixels_x) : units == Units::physical ? domain.width : 1.0;
-  const double sy = units == Units::pixel ? double(domain.pixels_y) : units == Units::physical ? domain.height : 1.0;
-  const double pixel = std::min(sx / double(domain.pixels_x), sy / double(domain.pixels_y));
-  const double maxscale = 60.0 * sx / 484.0;
-  return {maxscale, std::min(maxscale, std::max(20.0 * sx / 484.0, pixel / 16))};
+  const Domain_extent e = extent_in(domain, units);
+  const double maxscale = 60.0 * e.x / 484.0;
+  return {maxscale, std::min(maxscale, std::max(20.0 * e.x / 484.0, e.pixel / 16))};
 }
 
 namespace internal {
