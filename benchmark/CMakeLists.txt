@@ -22,3 +22,7 @@ target_compile_definitions(bench_auto PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DA
 # phasemesh's Auto against CGAL Mesh_2 (a plain program: one CSV row per run)
 add_executable(compare_mesh2 compare_mesh2.cpp)
 target_link_libraries(compare_mesh2 PRIVATE phasemesh::io)
+
+# The time per element of Auto over a minscale sweep (a plain program: CSV)
+add_executable(sweep_auto sweep_auto.cpp)
+target_link_libraries(sweep_auto PRIVATE phasemesh::io)

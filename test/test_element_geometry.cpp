@@ -256,6 +256,52 @@ TEMPLATE_TEST_CASE("category areas equal brute-force clipping on random elements
   CHECK(on_lines > 5000); // the lattice puts many corners on pixel lines
 }
 
+TEMPLATE_TEST_CASE("the modifiers' measured homogeneity answers as the exact one does", "[areas][homogeneity]",
+                   PHASEMESH_TEST_KERNELS) {
+  // measured_homogeneity filters with doubles under an exact kernel; its
+  // category, its H = 1 and its threshold answers must be the exact ones,
+  // also on ties (half-and-half elements, H exactly at the threshold).
+  using Point = typename TestType::Point_2;
+  const TestType gt;
+  std::mt19937 random(484u);
+  std::size_t tested = 0, ties = 0, at_threshold = 0, homogeneous = 0;
+  for (int image_number = 0; image_number < 10; ++image_number) {
+    const std::size_t nx = 2 + random() % 6, ny = 2 + random() % 6, k = 2 + random() % 3;
+    std::vector<Label_image::Category> categories(nx * ny);
+    for (auto& c : categories) c = Label_image::Category(random() % k);
+    Label_image image(nx, ny, categories);
+    const Category_runs runs(image);
+    for (int made = 0; made < 400;) {
+      auto corner = [&] { return Point(double(random() % (2 * nx + 1)) / 2, double(random() % (2 * ny + 1)) / 2); };
+      std::vector<Point> p{corner(), corner(), corner()};
+      if (gt.orientation_2_object()(p[0], p[1], p[2]) == CGAL::RIGHT_TURN) std::swap(p[1], p[2]);
+      if (phasemesh::is_illegal_polygon(p.data(), p.size(), gt)) continue;
+      ++made;
+      ++tested;
+      const auto exact = phasemesh::homogeneity(p.data(), p.size(), runs, gt);
+      const auto areas = phasemesh::category_areas(p.data(), p.size(), runs, gt);
+      const double h = CGAL::to_double(exact.homogeneity);
+      const bool one = exact.homogeneity == 1;
+      homogeneous += one;
+      std::size_t largest = 0;
+      for (const auto& [c, a] : areas.areas) largest += a == areas.area_of(std::size_t(exact.category));
+      ties += largest > 1;
+      for (const double threshold : {-1.0, h, 0.5, 0.75, 0.9}) {
+        at_threshold += threshold == h && exact.homogeneity == threshold;
+        const auto m = phasemesh::internal::measured_homogeneity(p.data(), p.size(), runs, gt, threshold, true);
+        CHECK(m.category == exact.category);
+        CHECK(std::abs(m.homogeneity - h) <= 1e-12);
+        CHECK(m.homogeneous == one);
+        if (threshold >= 0) CHECK(m.below == (exact.homogeneity < threshold));
+      }
+    }
+  }
+  CHECK(tested == 4000);
+  CHECK(ties > 50);          // half-pixel lattices make many exact ties
+  CHECK(at_threshold > 100); // and many H exactly at a double threshold
+  CHECK(homogeneous > 100);
+}
+
 TEMPLATE_TEST_CASE("Category_runs from the archetype equals Category_runs from a Label_image",
                    "[areas][archetype]", PHASEMESH_TEST_KERNELS) {
   using Point = typename TestType::Point_2;

@@ -268,6 +268,7 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
 
   make_grid_skeleton(work, domain, grid.x_elements, grid.y_elements, pnp::geom_traits(gt));
   finish("grid");
+  bool measures_stored = false; // f:category true for every element
 
   const Refinement_targets targets = Refinement_targets::heterogeneous_elements(threshold);
   for (std::size_t k = 0; k < grid.refinements; ++k) {
@@ -279,6 +280,7 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
                .alpha(steps.refine_alpha)
                .geom_traits(gt)
                .visitor(modifier_visitor));
+    measures_stored = true;
     finish("refine");
   }
   if (steps.snap_refine) {
@@ -290,15 +292,19 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
                .alpha(steps.refine_alpha)
                .geom_traits(gt)
                .visitor(modifier_visitor));
+    measures_stored = true;
     finish("snap refine");
   }
   if (steps.rationalize) {
-    rationalize(work, runs,
-                pnp::acceptance_criterion(steps.rationalize_criterion)
-                    .rationalizers(steps.rationalizers)
-                    .random_seed(seed)
-                    .geom_traits(gt)
-                    .visitor(modifier_visitor));
+    // `work` is built aside, so the steps need no strong guarantee of their own.
+    internal::rationalize_elements(work, runs,
+                                   pnp::acceptance_criterion(steps.rationalize_criterion)
+                                       .rationalizers(steps.rationalizers)
+                                       .random_seed(seed)
+                                       .geom_traits(gt)
+                                       .visitor(modifier_visitor),
+                                   measures_stored);
+    measures_stored = true;
     finish("rationalize");
   }
   std::vector<typename Mesh::Vertex_index> pinned_here;
@@ -306,7 +312,15 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
     auto pinned = pinned_map(work);
     std::vector<bool> before;
     for (auto v : work.vertices()) before.push_back(get(pinned, v));
-    pin_internal_boundary_nodes(work, runs);
+    if (measures_stored) {
+      // Refine and Rationalize have just written every element's category.
+      const auto c_map = category_map(work);
+      std::vector<int> category(work.num_faces() + work.number_of_removed_faces(), -1);
+      for (auto f : work.faces()) category[std::size_t(f)] = get(c_map, f);
+      internal::pin_between_categories(work, category);
+    } else {
+      pin_internal_boundary_nodes(work, runs);
+    }
     std::size_t k = 0;
     for (auto v : work.vertices()) {
       const bool was_pinned = before[k++];
@@ -315,13 +329,14 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
     finish("pin");
   }
   if (steps.smooth) {
-    smooth(work, runs,
-           pnp::node_targets(Node_targets::all_nodes())
-               .acceptance_criterion(steps.smooth_criterion)
-               .iteration_control(steps.smooth_iterations)
-               .random_seed(seed)
-               .geom_traits(gt)
-               .visitor(modifier_visitor));
+    internal::smooth_nodes(work, runs,
+                           pnp::node_targets(Node_targets::all_nodes())
+                               .acceptance_criterion(steps.smooth_criterion)
+                               .iteration_control(steps.smooth_iterations)
+                               .random_seed(seed)
+                               .geom_traits(gt)
+                               .visitor(modifier_visitor),
+                           measures_stored);
     finish("smooth");
   }
   if (steps.pin_internal_boundary_nodes) {

@@ -30,7 +30,10 @@
 
 #include <CGAL/Kernel_traits.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -55,9 +58,12 @@ struct Category_areas {
 namespace internal {
 
 /// Category areas in pixel units, in the exact number type NT.
-template <class NT, class Point, class GeomTraits>
-void pixel_category_areas(const Point* corners, std::size_t n, const Category_runs& runs,
-                          const GeomTraits& gt, Category_sums<NT>& sums) {
+/// `value` converts a coordinate (GeomTraits::FT) to NT.
+/// Returns true if the element's bounding box lies in pixels of one category
+/// (then `sums` has that one category).
+template <class NT, class Point, class GeomTraits, class Value>
+bool pixel_category_areas(const Point* corners, std::size_t n, const Category_runs& runs,
+                          const GeomTraits& gt, Category_sums<NT>& sums, Value value) {
   auto x = gt.compute_x_2_object();
   auto y = gt.compute_y_2_object();
   const Domain& d = runs.domain();
@@ -66,7 +72,7 @@ void pixel_category_areas(const Point* corners, std::size_t n, const Category_ru
   Pixel_polygon<NT> polygon;
   polygon.n = n;
   for (std::size_t k = 0; k < n; ++k)
-    polygon.p[k] = {NT(exact_value(x(corners[k]))) / dx, NT(exact_value(y(corners[k]))) / dy};
+    polygon.p[k] = {value(x(corners[k])) / dx, value(y(corners[k])) / dy};
   polygon.bound();
   polygon.i0 = floor_to_long(polygon.umin);
   polygon.j0 = floor_to_long(polygon.vmin);
@@ -76,7 +82,110 @@ void pixel_category_areas(const Point* corners, std::size_t n, const Category_ru
   }
   polygon.bound();
   sums.clear();
+  if (uniform_bounding_box(polygon, runs, sums)) return true;
+  polygon.slopes();
   Category_area_worker<NT>(polygon, runs, sums).run();
+  return false;
+}
+
+/// Category areas in pixel units, in NT, the exact value type of the
+/// coordinates.
+template <class NT, class Point, class GeomTraits>
+void pixel_category_areas(const Point* corners, std::size_t n, const Category_runs& runs,
+                          const GeomTraits& gt, Category_sums<NT>& sums) {
+  pixel_category_areas<NT>(corners, n, runs, gt, sums, [](const auto& c) { return NT(exact_value(c)); });
+}
+
+/// The size of a pixel, in NT.
+template <class NT>
+NT pixel_area_of(const Domain& d) {
+  return (NT(d.width) / NT(double(d.pixels_x))) * (NT(d.height) / NT(double(d.pixels_y)));
+}
+
+/// What the modifiers need of an element's homogeneity: H as a double, the
+/// dominant category, and on request whether H is exactly 1 and whether H is
+/// below a threshold (both exact under an exact kernel).
+struct Measured_homogeneity {
+  double homogeneity = 0;
+  int category = -1;
+  bool homogeneous = false; ///< one category only (H = 1), if asked for
+  bool below = false;       ///< H < the threshold, if one was given
+};
+
+/// The largest and second largest physical area among the sums, their
+/// total, and the category of the largest (ties to the lowest category, as
+/// homogeneity_of), all in NT.
+template <class NT>
+struct Dominant_area {
+  NT largest{0}, second{0}, total{0};
+  int category = 0;
+
+  Dominant_area(const Category_sums<NT>& sums, const NT& pixel_area) {
+    for (const auto& [c, area] : sums.entries()) {
+      if (area == NT(0)) continue;
+      const NT physical = area * pixel_area;
+      total += physical;
+      if (physical > largest) {
+        second = largest;
+        largest = physical;
+        category = int(c);
+      } else if (physical > second) {
+        second = physical;
+      }
+    }
+  }
+
+  double homogeneity() const {
+    return total > NT(0) ? (std::min)(1.0, CGAL::to_double(NT(largest / total))) : 0.0;
+  }
+};
+
+/// The homogeneity of a legal element (not checked) as the modifiers use it
+/// (see Measured_homogeneity; `threshold` < 0 asks no threshold question).
+/// With a floating-point coordinate type this is homogeneity() of
+/// phasemesh/homogeneity.h, and H is compared in doubles. With an exact one
+/// the areas are first computed in doubles from the coordinates'
+/// approximations (within about 1e-12 relative, as with Epick); the exact
+/// computation runs only when that cannot decide: the two largest areas
+/// within 1e-9 of the element's area of each other, H within 1e-9 of the
+/// threshold, or (if asked) H = 1 not certain. So the category and the
+/// answers are the exact ones, and H is within a few units in the last place
+/// of the exact H's double.
+template <class Point, class GeomTraits>
+Measured_homogeneity measured_homogeneity(const Point* corners, std::size_t n, const Category_runs& runs,
+                                          const GeomTraits& gt, double threshold = -1,
+                                          bool decide_homogeneous = false) {
+  using NT = Exact_value_type<typename GeomTraits::FT>;
+  const Domain& d = runs.domain();
+  Measured_homogeneity m;
+  if constexpr (!std::is_floating_point<NT>::value) {
+    Category_sums<double> sums;
+    const bool uniform = pixel_category_areas<double>(corners, n, runs, gt, sums,
+                                                      [](const auto& c) { return CGAL::to_double(c); });
+    const Dominant_area<double> filtered(sums, pixel_area_of<double>(d));
+    const double margin = 1e-9 * filtered.total;
+    m.category = filtered.category;
+    m.homogeneity = filtered.homogeneity();
+    m.homogeneous = uniform;
+    m.below = m.homogeneity < threshold;
+    const bool certain = filtered.largest - filtered.second > margin &&
+                         (threshold < 0 || std::abs(m.homogeneity - threshold) > 1e-9) &&
+                         (!decide_homogeneous || uniform || filtered.second > margin);
+    if (certain) return m;
+  }
+  Category_sums<NT> sums;
+  pixel_category_areas<NT>(corners, n, runs, gt, sums);
+  const Dominant_area<NT> exact(sums, pixel_area_of<NT>(d));
+  m.category = exact.category;
+  m.homogeneity = exact.homogeneity();
+  if constexpr (std::is_floating_point<NT>::value) {
+    m.homogeneous = m.homogeneity == 1.0;
+    m.below = m.homogeneity < threshold;
+  } else {
+    m.homogeneous = exact.second == NT(0) && exact.largest > NT(0);
+    m.below = threshold >= 0 && exact.largest < NT(threshold) * exact.total;
+  }
+  return m;
 }
 
 } // namespace internal

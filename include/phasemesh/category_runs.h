@@ -90,6 +90,27 @@ public:
     return {first, last};
   }
 
+  /// Whether the pixels of columns [i0, i1] and rows [j0, j1] all have one
+  /// category; if so it is written to `c`. One binary search per row.
+  /// Precondition: i0 <= i1 < width(), j0 <= j1 < height().
+  bool uniform_box(std::size_t i0, std::size_t i1, std::size_t j0, std::size_t j1,
+                   Category& c) const {
+    PHASEMESH_precondition(i0 <= i1 && i1 < width() && j0 <= j1 && j1 < height());
+    for (std::size_t j = j0; j <= j1; ++j) {
+      const auto r = row(j);
+      const Run* after = std::upper_bound(r.first, r.second, i0, [](std::size_t column, const Run& run) {
+        return column < run.start;
+      });
+      if (after != r.second && after->start <= i1) return false;
+      const Category here = (after - 1)->category;
+      if (j == j0)
+        c = here;
+      else if (here != c)
+        return false;
+    }
+    return true;
+  }
+
 private:
   Domain domain_;
   std::size_t number_of_categories_ = 0;

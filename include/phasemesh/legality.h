@@ -25,6 +25,7 @@
 #include <CGAL/Kernel_traits.h>
 
 #include <cstddef>
+#include <type_traits>
 
 namespace phasemesh {
 
@@ -43,6 +44,9 @@ bool is_illegal_polygon(const Point* p, std::size_t n, const GeomTraits& gt) {
     const Point& next = p[(k + 1) % n];
     const Point& prev = p[(k + n - 1) % n];
     if (orientation(corner, next, prev) != CGAL::LEFT_TURN) return true;
+    // In exact arithmetic cos^2 >= 1 means u x v = 0, which the orientation
+    // has just excluded; in floating point it catches what rounds to 1.
+    if constexpr (!std::is_floating_point<FT>::value) continue;
     const auto u = vector(corner, prev);
     const auto v = vector(corner, next);
     const FT uv = dot(u, v);

@@ -67,10 +67,12 @@ std::size_t unpin_all_nodes(Mesh& mesh) {
   return changed;
 }
 
+namespace internal {
+
+/// Pins the nodes whose elements do not all have the same category;
+/// category[f] is element f's dominant category (-1 if illegal).
 template <class Mesh>
-std::size_t pin_internal_boundary_nodes(Mesh& mesh, const Category_runs& runs) {
-  std::vector<int> category(mesh.num_faces() + mesh.number_of_removed_faces(), -1);
-  for (auto f : mesh.faces()) category[std::size_t(f)] = element_homogeneity(f, mesh, runs).category;
+std::size_t pin_between_categories(Mesh& mesh, const std::vector<int>& category) {
   auto pinned = pinned_map(mesh);
   std::size_t changed = 0;
   for (auto v : mesh.vertices()) {
@@ -88,6 +90,20 @@ std::size_t pin_internal_boundary_nodes(Mesh& mesh, const Category_runs& runs) {
     }
   }
   return changed;
+}
+
+} // namespace internal
+
+template <class Mesh>
+std::size_t pin_internal_boundary_nodes(Mesh& mesh, const Category_runs& runs) {
+  std::vector<int> category(mesh.num_faces() + mesh.number_of_removed_faces(), -1);
+  const auto [vpm, gt] = internal::mesh_geometry(mesh, parameters::default_values());
+  for (auto f : mesh.faces()) {
+    const auto e = internal::element_points(f, mesh, vpm);
+    if (!is_illegal_polygon(e.point.data(), e.size, gt))
+      category[std::size_t(f)] = internal::measured_homogeneity(e.point.data(), e.size, runs, gt).category;
+  }
+  return internal::pin_between_categories(mesh, category);
 }
 
 } // namespace phasemesh

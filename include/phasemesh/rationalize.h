@@ -237,10 +237,13 @@ private:
 
 } // namespace internal
 
-template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
-Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
-                            const NamedParameters& np = parameters::default_values()) {
-  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
+namespace internal {
+
+/// Rationalize without the strong guarantee; `stored_homogeneity_current` as
+/// in Node_mover::adopt_stored_homogeneity.
+template <class Mesh, class NamedParameters>
+Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, const NamedParameters& np,
+                                     bool stored_homogeneity_current) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
@@ -256,6 +259,7 @@ Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
   // the garbage is collected at the end, so the sets of indices below stay true.
   const internal::No_recycling<Mesh> no_recycling(mesh);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
+  if (stored_homogeneity_current) mover.adopt_stored_homogeneity();
   internal::Random random(seed);
   internal::Rationalizer_worker<Mesh, decltype(mover)> worker(mesh, mover, rationalizers);
   auto visitor = internal::visitor_of(np);
@@ -289,13 +293,24 @@ Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
     }
     internal::unwrap_visitor(visitor).progress("rationalize", iteration + 1, rationalizers.iterations);
   }
+  // The cache is true for every element left (each change measured its
+  // new elements); the face maps move with the elements when the garbage
+  // is collected.
+  report.energy_after = mover.total_energy();
+  mover.store_measures();
   mesh.collect_garbage();
   report.elements_after = mesh.number_of_faces();
-  internal::Node_mover<Mesh, Kernel> after(mesh, runs, gt, criterion);
-  report.energy_after = after.total_energy();
-  after.store_measures();
   internal::unwrap_visitor(visitor).finished("rationalize");
   return report;
+}
+
+} // namespace internal
+
+template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
+Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
+                            const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
+  return internal::rationalize_elements(mesh, runs, np, false);
 }
 
 } // namespace phasemesh

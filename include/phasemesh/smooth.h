@@ -16,15 +16,27 @@
 
 namespace phasemesh {
 
+namespace internal {
+
+/// Smooth without the strong guarantee; `stored_homogeneity_current` as in
+/// Node_mover::adopt_stored_homogeneity.
+template <class Mesh, class NamedParameters>
+Node_move_report smooth_nodes(Mesh& mesh, const Category_runs& runs, const NamedParameters& np,
+                              bool stored_homogeneity_current) {
+  return run_node_mover("smooth", mesh, runs, np, true, [](auto& mover, Random&, const auto&) {
+    return [&mover](auto v) {
+      return std::vector<typename std::decay_t<decltype(mover)>::Moves>{{{v, mover.neighbour_average(v)}}};
+    };
+  }, stored_homogeneity_current);
+}
+
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report smooth(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
-  return internal::run_node_mover("smooth", mesh, runs, np, true, [](auto& mover, internal::Random&, const auto&) {
-    return [&mover](auto v) {
-      return std::vector<typename std::decay_t<decltype(mover)>::Moves>{{{v, mover.neighbour_average(v)}}};
-    };
-  });
+  return internal::smooth_nodes(mesh, runs, np, false);
 }
 
 } // namespace phasemesh

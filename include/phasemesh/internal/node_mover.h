@@ -7,6 +7,12 @@
 // elements are measured, and the measurements are kept so that committing the
 // change costs nothing more. Moves keep a node's fixed coordinates (OOF2's
 // moveTo); pinned nodes and corners are never moved.
+//
+// Homogeneity is measured with internal::measured_homogeneity
+// (phasemesh/category_areas.h): under an exact kernel the areas are filtered
+// in doubles and computed exactly only when the dominant category would be
+// in doubt, so the category is exact and H within a few units in the last
+// place of the exact H's double (energies are doubles anyway).
 #ifndef PHASEMESH_INTERNAL_NODE_MOVER_H
 #define PHASEMESH_INTERNAL_NODE_MOVER_H
 
@@ -95,14 +101,17 @@ public:
   /// The average of v's segment neighbours, with v's fixed coordinates kept
   /// (the trial position of Smooth and Fix Illegal Elements).
   Point neighbour_average(Vertex v) const {
-    FT x(0), y(0);
+    // Summed on the exact values (phasemesh/internal/exact_number.h): with a
+    // lazy kernel the average becomes one leaf, not a chain of lazy sums.
+    using ET = Exact_value_type<FT>;
+    ET x(0), y(0);
     const std::vector<Vertex> around = neighbours(v);
     for (Vertex n : around) {
-      x += mesh_.point(n).x();
-      y += mesh_.point(n).y();
+      x += exact_value(mesh_.point(n).x());
+      y += exact_value(mesh_.point(n).y());
     }
-    const FT count(double(around.size()));
-    return clamp(v, gt_.construct_point_2_object()(x / count, y / count));
+    const ET count(double(around.size()));
+    return clamp(v, gt_.construct_point_2_object()(FT(ET(x / count)), FT(ET(y / count))));
   }
 
   std::vector<Vertex> neighbours(Vertex v) const {
@@ -241,8 +250,8 @@ public:
     m.illegal = is_illegal_polygon(corners.data(), corners.size(), gt_);
     if (m.illegal) return m;
     if (needs_homogeneity()) {
-      const auto h = homogeneity(corners.data(), corners.size(), runs_, gt_);
-      m.homogeneity = CGAL::to_double(h.homogeneity);
+      const auto h = measured_homogeneity(corners.data(), corners.size(), runs_, gt_);
+      m.homogeneity = h.homogeneity;
       m.category = h.category;
     }
     if (needs_shape()) m.shape = shape_energy(corners.data(), corners.size(), gt_);
@@ -257,13 +266,38 @@ public:
     cache_[std::size_t(f)].valid = false;
   }
 
+  /// Fills the cache from f:homogeneity and f:category, which the caller
+  /// knows to be true for the current positions (auto_skeleton, after a
+  /// Refine or a Rationalize that wrote them); legality and the shape energy
+  /// are computed. Without the maps it does nothing.
+  void adopt_stored_homogeneity() {
+    const auto h = find_property_map<Face, double>(mesh_, "f:homogeneity");
+    const auto c = find_property_map<Face, int>(mesh_, "f:category");
+    if (!h || !c) return;
+    for (auto f : mesh_.faces()) {
+      const auto e = element_points(f, mesh_, mesh_.points());
+      Measure& m = cache_[std::size_t(f)];
+      m = Measure();
+      m.valid = true;
+      m.illegal = is_illegal_polygon(e.point.data(), e.size, gt_);
+      if (m.illegal) continue;
+      m.homogeneity = get(*h, f);
+      m.category = get(*c, f);
+      m.shape = shape_energy(e.point.data(), e.size, gt_);
+    }
+  }
+
   /// Writes every element's homogeneity and category into the face maps.
   void store_measures() {
     auto h = homogeneity_map(mesh_);
     auto c = category_map(mesh_);
     auto s = shape_energy_map(mesh_);
+    // The cache holds both parts when the energy needs both; it is true for
+    // the current positions (moves commit the measures of their trial).
+    const bool cached_full = needs_homogeneity() && needs_shape();
     for (auto f : mesh_.faces()) {
-      Measure m = compute_full(f);
+      const std::size_t k = std::size_t(f);
+      const Measure m = cached_full && k < cache_.size() && cache_[k].valid ? cache_[k] : compute_full(f);
       put(h, f, m.homogeneity);
       put(c, f, m.category);
       put(s, f, m.illegal ? std::numeric_limits<double>::quiet_NaN() : m.shape);
@@ -284,8 +318,8 @@ private:
     m.illegal = is_illegal_polygon(e.point.data(), e.size, gt_);
     if (m.illegal) return m;
     if (with_h) {
-      const auto h = homogeneity(e.point.data(), e.size, runs_, gt_);
-      m.homogeneity = CGAL::to_double(h.homogeneity);
+      const auto h = measured_homogeneity(e.point.data(), e.size, runs_, gt_);
+      m.homogeneity = h.homogeneity;
       m.category = h.category;
     }
     if (with_shape) m.shape = shape_energy(e.point.data(), e.size, gt_);
@@ -435,11 +469,13 @@ Node_mover_parameters node_mover_parameters(const NamedParameters& np) {
 /// run fiddle_nodes (with the temperature only if `use_temperature`).
 template <class Mesh, class NamedParameters, class MakeTrials>
 Node_move_report run_node_mover(const char* name, Mesh& mesh, const Category_runs& runs,
-                                const NamedParameters& np, bool use_temperature, MakeTrials&& make_trials) {
+                                const NamedParameters& np, bool use_temperature, MakeTrials&& make_trials,
+                                bool stored_homogeneity_current = false) {
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
   const Node_mover_parameters p = node_mover_parameters(np);
   Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
+  if (stored_homogeneity_current) mover.adopt_stored_homogeneity();
   Random random(p.seed);
   auto trials = make_trials(mover, random, p);
   return fiddle_nodes(name, visitor_of(np), mover, p.targets, p.control, use_temperature ? p.temperature : 0.0,

@@ -1,7 +1,7 @@
 // phasemesh/internal/pixel_geometry.h -- the worker behind category_areas():
 // exact category areas of a convex polygon over the pixel grid, at a cost that
-// grows with the polygon's perimeter in pixels plus the runs it crosses. Not
-// documented API.
+// grows with the number of pixel rows the polygon spans plus the runs of equal
+// pixels it crosses. Not documented API.
 //
 // Method. Work in pixel coordinates (u, v) = (x / dx, y / dy), shifted by an
 // integer offset so that the polygon starts near the origin (for the
@@ -11,27 +11,28 @@
 //  (a) the pieces of P's boundary that lie in pixels of category c, and
 //  (b) the pieces of vertical pixel lines inside P that separate category c
 //      from another one (horizontal pixel lines have dv = 0 and add nothing).
-// For (a) every edge of P is walked through the pixels it crosses (exact
-// crossings with pixel lines, phasemesh/internal/segment_walk.h); a piece from (u0, v0) to (u1, v1) in pixel
-// (i, j) adds (u0 + u1) / 2 * (v1 - v0) to the category of (i, j). A piece
-// lying on a vertical pixel line belongs to the pixel on the polygon's side:
-// the column to the left when going up, to the right when going down.
+// For (a) a straight piece from (u0, v0) to (u1, v1) inside pixels of one
+// category adds (u0 + u1) / 2 * (v1 - v0) to it, however many pixel columns it
+// crosses; so each edge of P is cut only at the pixel rows and, within a row,
+// at the run boundaries (Category_runs) it crosses, at exact crossings. An
+// edge lying on a vertical pixel line belongs to the pixels on the polygon's
+// side: the column to the left when going up, to the right when going down.
 // For (b), in each pixel row j the vertical line u = L strictly inside P
 // covers a length len of the row; it adds +L len to the category on its left
-// and -L len to the one on its right when they differ. Lines that cover the
-// whole row are a contiguous range (P is convex); there only the run
-// boundaries of the row contribute, read from Category_runs. The other lines
-// of the row are near P's boundary, so their number is bounded by the
-// boundary's length.
-// Cost: O(perimeter in pixels + runs crossed), each step a few arithmetic
-// operations and a binary search in one row of runs.
+// and -L len to the one on its right. Only run boundaries separate different
+// categories, so each row visits the run boundaries between its extreme
+// lines: a line covering the whole row adds L, one near P's boundary L times
+// its exact length inside the row.
+// Before all this, uniform_bounding_box() settles the common case of a
+// polygon whose bounding box lies in one category: one shoelace area.
+// Cost: O(rows + runs crossed), each step a few arithmetic operations; one
+// binary search per row.
 #ifndef PHASEMESH_INTERNAL_PIXEL_GEOMETRY_H
 #define PHASEMESH_INTERNAL_PIXEL_GEOMETRY_H
 
 #include <phasemesh/assertions.h>
 #include <phasemesh/category_runs.h>
 #include <phasemesh/internal/pixel_geometry_types.h>
-#include <phasemesh/internal/segment_walk.h>
 
 #include <CGAL/number_utils.h>
 
@@ -39,28 +40,56 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 namespace phasemesh {
 namespace internal {
 
-/// Per-category sums, kept as a small vector sorted by category.
+/// Per-category sums, kept sorted by category: in place for the first few
+/// categories (an element rarely meets more), on the heap beyond.
 template <class NT>
 class Category_sums {
 public:
+  using Entry = std::pair<std::uint32_t, NT>;
+
   void add(std::uint32_t category, const NT& value) {
-    auto it = std::lower_bound(entries_.begin(), entries_.end(), category,
-                               [](const auto& e, std::uint32_t c) { return e.first < c; });
-    if (it == entries_.end() || it->first != category)
-      it = entries_.insert(it, {category, NT(0)});
-    it->second += value;
+    Entry* first = data();
+    Entry* last = first + size_;
+    Entry* it = std::lower_bound(first, last, category, [](const Entry& e, std::uint32_t c) { return e.first < c; });
+    if (it != last && it->first == category) {
+      it->second += value;
+      return;
+    }
+    const std::size_t at = std::size_t(it - first);
+    if (size_ == in_place && heap_.empty()) heap_.assign(local_, local_ + in_place);
+    if (size_ >= in_place) {
+      heap_.insert(heap_.begin() + std::ptrdiff_t(at), Entry{category, value});
+    } else {
+      for (std::size_t k = size_; k > at; --k) local_[k] = local_[k - 1];
+      local_[at] = Entry{category, value};
+    }
+    ++size_;
   }
-  const std::vector<std::pair<std::uint32_t, NT>>& entries() const { return entries_; }
-  void clear() { entries_.clear(); }
+  /// The (category, sum) pairs by increasing category.
+  const Entry* begin() const { return data(); }
+  const Entry* end() const { return data() + size_; }
+  std::size_t size() const { return size_; }
+  const Category_sums& entries() const { return *this; }
+  void clear() {
+    size_ = 0;
+    heap_.clear();
+  }
 
 private:
-  std::vector<std::pair<std::uint32_t, NT>> entries_;
+  static constexpr std::size_t in_place = 6;
+  Entry* data() { return size_ > in_place || !heap_.empty() ? heap_.data() : local_; }
+  const Entry* data() const { return size_ > in_place || !heap_.empty() ? heap_.data() : local_; }
+
+  Entry local_[in_place];
+  std::size_t size_ = 0;
+  std::vector<Entry> heap_;
 };
 
 /// A convex polygon (3 or 4 corners, counter-clockwise) in pixel coordinates
@@ -71,6 +100,30 @@ struct Pixel_polygon {
   std::size_t n = 0;
   long i0 = 0, j0 = 0;
   NT umin{0}, umax{0}, vmin{0}, vmax{0};
+  /// Edge k's du/dv and dv/du (0 where undefined), set by slopes().
+  NT du_dv[4]{}, dv_du[4]{};
+
+  /// The polygon's area (shoelace formula, exact in NT).
+  NT area() const {
+    NT twice(0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Pixel_point<NT>& a = p[k];
+      const Pixel_point<NT>& b = p[(k + 1) % n];
+      twice += a.u * b.v - b.u * a.v;
+    }
+    return twice / NT(2);
+  }
+
+  /// Divides once what every section needs (after the last move of p).
+  void slopes() {
+    for (std::size_t k = 0; k < n; ++k) {
+      const Pixel_point<NT>& a = p[k];
+      const Pixel_point<NT>& b = p[(k + 1) % n];
+      const NT du = b.u - a.u, dv = b.v - a.v;
+      du_dv[k] = dv != NT(0) ? NT(du / dv) : NT(0);
+      dv_du[k] = du != NT(0) ? NT(dv / du) : NT(0);
+    }
+  }
 
   void bound() {
     umin = umax = p[0].u;
@@ -84,17 +137,18 @@ struct Pixel_polygon {
   }
 
   /// The u-interval where the line v = const meets the polygon.
+  /// Precondition: slopes() was called.
   bool horizontal_section(const NT& v, NT& lo, NT& hi) const {
-    return section(v, lo, hi, &Pixel_point<NT>::v, &Pixel_point<NT>::u);
+    return section(v, lo, hi, &Pixel_point<NT>::v, &Pixel_point<NT>::u, du_dv);
   }
   /// The v-interval where the line u = const meets the polygon.
   bool vertical_section(const NT& u, NT& lo, NT& hi) const {
-    return section(u, lo, hi, &Pixel_point<NT>::u, &Pixel_point<NT>::v);
+    return section(u, lo, hi, &Pixel_point<NT>::u, &Pixel_point<NT>::v, dv_du);
   }
 
 private:
   bool section(const NT& level, NT& lo, NT& hi, NT Pixel_point<NT>::*along,
-               NT Pixel_point<NT>::*across) const {
+               NT Pixel_point<NT>::*across, const NT* slope) const {
     bool found = false;
     auto take = [&](const NT& x) {
       if (!found) {
@@ -112,11 +166,30 @@ private:
       const NT& b1 = b.*along;
       if (a1 == level) take(a.*across);
       if ((a1 < level && level < b1) || (b1 < level && level < a1))
-        take(a.*across + (level - a1) * (b.*across - a.*across) / (b1 - a1));
+        take(a.*across + (level - a1) * slope[k]);
     }
     return found;
   }
 };
+
+/// The fast path for an element inside one category: if the pixels of the
+/// polygon's bounding box all have one category, adds the polygon's area
+/// (shoelace formula, exact in NT) to it and returns true. Costs one binary
+/// search per pixel row of the box.
+template <class NT>
+bool uniform_bounding_box(const Pixel_polygon<NT>& P, const Category_runs& runs, Category_sums<NT>& sums) {
+  const long w = long(runs.width()), h = long(runs.height());
+  const long i_first = std::clamp(floor_to_long(P.umin) + P.i0, 0L, w - 1);
+  const long i_last = std::clamp(ceil_to_long(P.umax) - 1 + P.i0, i_first, w - 1);
+  const long j_first = std::clamp(floor_to_long(P.vmin) + P.j0, 0L, h - 1);
+  const long j_last = std::clamp(ceil_to_long(P.vmax) - 1 + P.j0, j_first, h - 1);
+  Category_runs::Category c = 0;
+  if (!runs.uniform_box(std::size_t(i_first), std::size_t(i_last), std::size_t(j_first),
+                        std::size_t(j_last), c))
+    return false;
+  sums.add(c, P.area());
+  return true;
+}
 
 template <class NT>
 class Category_area_worker {
@@ -127,44 +200,130 @@ public:
 
   void run() {
     for (std::size_t k = 0; k < P_.n; ++k) boundary_edge(P_.p[k], P_.p[(k + 1) % P_.n]);
+    flush();
     vertical_lines();
   }
 
 private:
-  std::uint32_t category(long i, long j) const {
+  using Run = Category_runs::Run;
+
+  // The category of local pixel (i, j), clamped to the image. Remembers the
+  // run of the last lookup: the boundary walk moves one pixel at a time, so
+  // most lookups stay in that run or step to its neighbour.
+  const Run* run_at(long i, long j) {
     long gi = i + P_.i0, gj = j + P_.j0;
     gi = std::clamp(gi, 0L, long(runs_.width()) - 1);
     gj = std::clamp(gj, 0L, long(runs_.height()) - 1);
-    return runs_.category(std::size_t(gi), std::size_t(gj));
+    const std::uint32_t column = std::uint32_t(gi);
+    if (gj != cursor_row_) {
+      cursor_row_ = gj;
+      std::tie(row_first_, row_last_) = runs_.row(std::size_t(gj));
+      cursor_ = std::upper_bound(row_first_, row_last_, column,
+                                 [](std::uint32_t c, const Run& run) { return c < run.start; }) - 1;
+      return cursor_;
+    }
+    while (cursor_->start > column) --cursor_;
+    while (cursor_ + 1 != row_last_ && (cursor_ + 1)->start <= column) ++cursor_;
+    return cursor_;
   }
 
-  // (a): the contour integral of u dv along one edge, split at pixel lines.
+  // Boundary pieces are summed per category while the category stays the
+  // same, and added to sums_ (halved) when it changes.
+  void add_piece(std::uint32_t c, const NT& twice_value) {
+    if (pending_ && c == pending_category_) {
+      pending_value_ += twice_value;
+      return;
+    }
+    flush();
+    pending_ = true;
+    pending_category_ = c;
+    pending_value_ = twice_value;
+  }
+  void flush() {
+    if (pending_) sums_.add(pending_category_, pending_value_ / NT(2));
+    pending_ = false;
+  }
+
+  // (a): the contour integral of u dv along one edge. A straight piece in
+  // pixels of one category adds (u0 + u1) / 2 (v1 - v0) whatever pixel lines
+  // it crosses, so the edge is split only where its category can change: at
+  // the pixel rows, and within a row at the run boundaries it crosses.
   void boundary_edge(const Pixel_point<NT>& a, const Pixel_point<NT>& b) {
     if (a.v == b.v) return; // dv = 0
-    walk_segment(a, b, [this](long i, long j, const Pixel_point<NT>& from, const Pixel_point<NT>& to) {
-      sums_.add(category(i, j), (from.u + to.u) * (to.v - from.v) / NT(2));
-    });
+    const bool up = b.v > a.v;
+    const NT du = b.u - a.u;
+    // The rows of the first and the last piece (a row [j, j + 1] holds the
+    // pieces leaving its bottom line going up and its top line going down).
+    long j = up ? floor_to_long(a.v) : ceil_to_long(a.v) - 1;
+    const long j_last = up ? ceil_to_long(b.v) - 1 : floor_to_long(b.v);
+    if (du == NT(0)) {
+      // Vertical: on a column line, the column on the left of the direction
+      // of travel (inside the counter-clockwise polygon).
+      long column = floor_to_long(a.u);
+      if (up && NT(column) == a.u) --column;
+      NT from = a.v;
+      for (;; j += up ? 1 : -1) {
+        const bool last = j == j_last;
+        const NT to = last ? b.v : NT(up ? j + 1 : j);
+        add_piece(run_at(column, j)->category, (a.u + a.u) * (to - from));
+        if (last) return;
+        from = to;
+      }
+    }
+    const NT du_dv = du / (b.v - a.v), dv_du = (b.v - a.v) / du;
+    const bool right = du > NT(0);
+    Pixel_point<NT> from = a;
+    for (;; j += up ? 1 : -1) {
+      const bool last = j == j_last;
+      Pixel_point<NT> to = b;
+      if (!last) {
+        to.v = NT(up ? j + 1 : j);
+        to.u = a.u + (to.v - a.v) * du_dv;
+      }
+      // The run of the row's first piece, then the run boundaries strictly
+      // between the row's entry and exit.
+      const Run* run = run_at(right ? floor_to_long(from.u) : ceil_to_long(from.u) - 1, j);
+      for (;;) {
+        long boundary;
+        if (right) {
+          if (run + 1 == row_last_) break;
+          boundary = long((run + 1)->start) - P_.i0;
+          if (!(NT(boundary) < to.u)) break;
+        } else {
+          if (run == row_first_) break;
+          boundary = long(run->start) - P_.i0;
+          if (!(NT(boundary) > to.u)) break;
+        }
+        const Pixel_point<NT> cut{NT(boundary), a.v + (NT(boundary) - a.u) * dv_du};
+        add_piece(run->category, (from.u + cut.u) * (cut.v - from.v));
+        from = cut;
+        run += right ? 1 : -1;
+      }
+      add_piece(run->category, (from.u + to.u) * (to.v - from.v));
+      if (last) return;
+      from = to;
+    }
   }
 
-  void line_term(long L, long j, const NT& length) {
-    const std::uint32_t left = category(L - 1, j), right = category(L, j);
-    if (left == right) return;
-    const NT value = NT(L) * length;
-    sums_.add(left, value);
-    sums_.add(right, -value);
-  }
-
-  // (b): the vertical pixel lines strictly inside the polygon.
+  // (b): the vertical pixel lines strictly inside the polygon. Only the
+  // lines that separate two runs of a row contribute, so each row visits the
+  // run boundaries between its extreme lines (the runs are maximal, so the
+  // categories on the two sides of a run boundary always differ).
   void vertical_lines() {
     const long L_first = floor_to_long(P_.umin) + 1;
     const long L_last = ceil_to_long(P_.umax) - 1;
     if (L_first > L_last) return;
     const long j_begin = floor_to_long(P_.vmin), j_end = ceil_to_long(P_.vmax);
+    // The section at the bottom of row j is the one at the top of row j - 1.
+    NT lo1(0), hi1(0);
+    bool s1 = P_.horizontal_section(NT(j_begin), lo1, hi1);
     for (long j = j_begin; j < j_end; ++j) {
       const NT bottom(j), top(j + 1);
-      NT lo0, hi0, lo1, hi1;
-      const bool s0 = P_.horizontal_section(bottom, lo0, hi0);
-      const bool s1 = P_.horizontal_section(top, lo1, hi1);
+      const NT lo0 = lo1, hi0 = hi1;
+      const bool s0 = s1;
+      s1 = P_.horizontal_section(top, lo1, hi1);
+      const long gj = j + P_.j0;
+      if (gj < 0 || gj >= long(runs_.height())) continue;
       // The u-extent of the polygon within the row.
       bool any = false;
       NT ext_lo, ext_hi;
@@ -186,48 +345,46 @@ private:
       const long e_first = (std::max)(L_first, ceil_to_long(ext_lo));
       const long e_last = (std::min)(L_last, floor_to_long(ext_hi));
       if (e_first > e_last) continue;
+      // The run boundaries at the lines e_first..e_last (global columns
+      // 1..width-1: the image's sides separate nothing).
+      const long g_first = (std::max)(1L, e_first + P_.i0);
+      const long g_last = (std::min)(long(runs_.width()) - 1, e_last + P_.i0);
+      if (g_first > g_last) continue;
+      // The run holding column g_first - 1; the boundaries follow it.
+      const Run* first = run_at(g_first - 1 - P_.i0, j) + 1;
+      if (first == row_last_ || long(first->start) > g_last) continue;
       // Lines covering the whole row: inside both sections.
       long f_first = 1, f_last = 0;
       if (s0 && s1) {
-        f_first = (std::max)(e_first, ceil_to_long((std::max)(lo0, lo1)));
-        f_last = (std::min)(e_last, floor_to_long((std::min)(hi0, hi1)));
+        f_first = ceil_to_long((std::max)(lo0, lo1));
+        f_last = floor_to_long((std::min)(hi0, hi1));
       }
-      auto partial = [&](long L) {
-        NT lo, hi;
-        if (!P_.vertical_section(NT(L), lo, hi)) return;
-        const NT length = (std::min)(hi, top) - (std::max)(lo, bottom);
-        if (length > NT(0)) line_term(L, j, length);
-      };
-      if (f_first > f_last) {
-        for (long L = e_first; L <= e_last; ++L) partial(L);
-        continue;
+      for (const Run* run = first; run != row_last_ && long(run->start) <= g_last; ++run) {
+        const long L = long(run->start) - P_.i0;
+        NT value(L);
+        if (L < f_first || L > f_last) {
+          NT lo, hi;
+          if (!P_.vertical_section(value, lo, hi)) continue;
+          const NT length = (std::min)(hi, top) - (std::max)(lo, bottom);
+          if (!(length > NT(0))) continue;
+          value *= length;
+        }
+        sums_.add((run - 1)->category, value);
+        sums_.add(run->category, -value);
       }
-      for (long L = e_first; L < f_first; ++L) partial(L);
-      for (long L = f_last + 1; L <= e_last; ++L) partial(L);
-      full_lines(j, f_first, f_last);
-    }
-  }
-
-  // Run boundaries of row j at the lines f_first..f_last (local), each
-  // covering the whole row.
-  void full_lines(long j, long f_first, long f_last) {
-    const long gj = j + P_.j0;
-    if (gj < 0 || gj >= long(runs_.height())) return;
-    const long g_first = (std::max)(1L, f_first + P_.i0);
-    const long g_last = (std::min)(long(runs_.width()) - 1, f_last + P_.i0);
-    if (g_first > g_last) return;
-    const auto [first, last] = runs_.runs_starting_in(std::size_t(gj), std::size_t(g_first),
-                                                      std::size_t(g_last) + 1);
-    for (const auto* run = first; run != last; ++run) {
-      const NT value(long(run->start) - P_.i0);
-      sums_.add((run - 1)->category, value);
-      sums_.add(run->category, -value);
     }
   }
 
   const Pixel_polygon<NT>& P_;
   const Category_runs& runs_;
   Category_sums<NT>& sums_;
+  long cursor_row_ = -1;
+  const Run* row_first_ = nullptr;
+  const Run* row_last_ = nullptr;
+  const Run* cursor_ = nullptr;
+  bool pending_ = false;
+  std::uint32_t pending_category_ = 0;
+  NT pending_value_{0};
 };
 
 } // namespace internal

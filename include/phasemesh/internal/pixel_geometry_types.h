@@ -6,6 +6,7 @@
 #include <CGAL/number_utils.h>
 
 #include <cmath>
+#include <type_traits>
 
 namespace phasemesh {
 namespace internal {
@@ -13,6 +14,7 @@ namespace internal {
 /// floor(x) for any exact or floating number type.
 template <class NT>
 long floor_to_long(const NT& x) {
+  if constexpr (std::is_floating_point<NT>::value) return static_cast<long>(std::floor(x));
   long f = static_cast<long>(std::floor(CGAL::to_double(x)));
   while (NT(f) > x) --f;
   while (NT(f + 1) <= x) ++f;

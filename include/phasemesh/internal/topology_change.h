@@ -156,11 +156,13 @@ Topology_report two_element_pass(const char* name, Mesh& mesh, const Category_ru
     for (Face made : apply_two_element_change(mover, mesh, changes_of_f[*choice])) processed.insert(made);
     ++report.accepted;
   }
+  // The cache is true for every element left (each change measured its
+  // new elements); the face maps move with the elements when the garbage
+  // is collected.
+  report.energy_after = mover.total_energy();
+  mover.store_measures();
   mesh.collect_garbage();
   report.elements_after = mesh.number_of_faces();
-  Node_mover<Mesh, Kernel> after(mesh, runs, gt, criterion);
-  report.energy_after = after.total_energy();
-  after.store_measures();
   unwrap_visitor(visitor).progress(name, 1, 1);
   unwrap_visitor(visitor).finished(name);
   return report;

@@ -201,13 +201,25 @@ private:
                                 std::to_string(elements_.size()) + ")");
   }
 
-  const Element_homogeneity<FT>& element_h(std::size_t e) {
+  // An element's homogeneity, and whether it is below the targets' threshold
+  // and exactly 1 (an illegal element: H = 0, category -1).
+  const Measured_homogeneity& element_h(std::size_t e) {
     if (!homogeneity_[e]) {
       std::vector<Point> p;
       for (std::size_t n : elements_[e]) p.push_back(points_[n]);
-      homogeneity_[e] = homogeneity(p.data(), p.size(), runs_, gt_);
+      Measured_homogeneity h;
+      h.below = true;
+      if (!is_illegal_polygon(p.data(), p.size(), gt_))
+        h = measured_homogeneity(p.data(), p.size(), runs_, gt_, targets_.threshold, true);
+      homogeneity_[e] = h;
     }
     return *homogeneity_[e];
+  }
+
+  // The homogeneity and category stored for a new element.
+  Measured_homogeneity stored_h(const Element_points<Point>& e) const {
+    if (is_illegal_polygon(e.point.data(), e.size, gt_)) return {};
+    return measured_homogeneity(e.point.data(), e.size, runs_, gt_);
   }
 
   // ---- marking ------------------------------------------------------------
@@ -317,7 +329,7 @@ private:
     switch (targets_.kind) {
     case Kind::heterogeneous_elements:
       for (std::size_t e = 0; e < elements_.size(); ++e)
-        if (element_h(e).homogeneity < FT(targets_.threshold)) mark_element(e);
+        if (element_h(e).below) mark_element(e);
       break;
     case Kind::all_elements:
       for (std::size_t e = 0; e < elements_.size(); ++e) mark_element(e);
@@ -468,7 +480,7 @@ private:
       for (std::size_t k = 0; k < p.size(); ++k) e.point[k] = p[k];
       e.size = p.size();
       const double a = CGAL::to_double(element_area(e, gt_));
-      const double h = homogeneous_parent ? 1.0 : CGAL::to_double(homogeneity(p.data(), p.size(), runs_, gt_).homogeneity);
+      const double h = homogeneous_parent ? 1.0 : measured_homogeneity(p.data(), p.size(), runs_, gt_).homogeneity;
       area_sum += a;
       weighted += a * h;
       shape_sum += shape_energy(p.data(), p.size(), gt_);
@@ -479,7 +491,7 @@ private:
   void build(Refine_report& report) {
     const auto& rules = rule_set_ == Refinement_rule_set::large ? large_rule_set() : quick_rule_set();
     std::vector<std::vector<std::size_t>> children;
-    std::vector<std::optional<Element_homogeneity<FT>>> child_h;
+    std::vector<std::optional<Measured_homogeneity>> child_h;
     for (std::size_t e = 0; e < elements_.size(); ++e) {
       const auto& n = elements_[e];
       const std::size_t N = n.size();
@@ -509,7 +521,7 @@ private:
         cy += points_[k].y();
       }
       const Point centre = gt_.construct_point_2_object()(cx / FT(double(N)), cy / FT(double(N)));
-      const bool homogeneous_parent = homogeneity_[e] && homogeneity_[e]->homogeneity == FT(1);
+      const bool homogeneous_parent = homogeneity_[e] && homogeneity_[e]->homogeneous;
       const std::vector<Rule_candidate> split = rule->second.selection == Rule_selection::best_split
                                                     ? split_variants(rule->second.candidates)
                                                     : std::vector<Rule_candidate>();
@@ -582,14 +594,9 @@ private:
     auto c_map = category_map(result);
     std::size_t k = 0;
     for (auto f : result.faces()) {
-      if (child_h[k]) {
-        put(h_map, f, CGAL::to_double(child_h[k]->homogeneity));
-        put(c_map, f, child_h[k]->category);
-      } else {
-        const auto h = element_homogeneity(f, result, runs_);
-        put(h_map, f, CGAL::to_double(h.homogeneity));
-        put(c_map, f, h.category);
-      }
+      const Measured_homogeneity h = child_h[k] ? *child_h[k] : stored_h(element_points(f, result, result.points()));
+      put(h_map, f, h.homogeneity);
+      put(c_map, f, h.category);
       ++k;
     }
     for (const auto& [key, m] : marks_) report.segments_marked += m.fractions.empty() ? 0 : 1;
@@ -609,7 +616,7 @@ private:
   std::vector<Point> points_;
   std::vector<typename Mesh::Vertex_index> old_vertices_;
   std::vector<std::vector<std::size_t>> elements_;
-  std::vector<std::optional<Element_homogeneity<FT>>> homogeneity_;
+  std::vector<std::optional<Measured_homogeneity>> homogeneity_;
   std::map<Key, Marks> marks_;
   std::set<Key> examined_; // heterogeneous segments already measured
   std::map<Key, std::pair<std::size_t, std::vector<std::size_t>>> edge_nodes_;

@@ -1,0 +1,148 @@
+// benchmark/sweep_auto.cpp -- the time per element of auto_skeleton over a
+// minscale sweep (issue 8: it should stay within +-30 % from 1,000 to
+// 100,000 elements), on ellipses968.png and on OOF2's 5000 x 5000 big.png.
+//
+//   sweep_auto [--quick] [--repeats N] IMAGE...
+//
+// Prints CSV: image,maxscale,minscale,elements,triangles_equivalent,
+// homogeneity_index,seconds,microseconds_per_element,relative (the time per
+// element over the image's median, in the elements range 1,000-100,000).
+// maxscale is the paper's 60 W / 484; minscale halves from 20 W / 484 down
+// to where the mesh passes 100,000 elements (--quick: 30,000). `seconds` is
+// the median of N runs (default 3) of the meshing alone, under Epick, the
+// image's Category_runs built beforehand.
+//
+// An image with more than 64 colours has its colours grouped first, as an
+// OOF2 user would before meshing (big.png is small.ppm scaled up, with 3,158
+// colours from resampling at the edges): the colours covering at least 0.5 %
+// of the pixels are the phases, and every other colour joins the nearest
+// phase colour (RGB distance).
+#include <phasemesh/auto_skeleton.h>
+#include <phasemesh/io/read_image.h>
+#include <phasemesh/skeleton_statistics.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using Mesh = phasemesh::Skeleton<CGAL::Exact_predicates_inexact_constructions_kernel>;
+
+/// Groups the colours of `image` (see the file comment); returns the number
+/// of phases.
+std::size_t group_colours(phasemesh::Label_image& image) {
+  const std::size_t n = image.number_of_categories();
+  const std::vector<std::uint32_t> colours = image.category_colours();
+  std::vector<std::size_t> count(n, 0);
+  for (std::size_t j = 0; j < image.height(); ++j)
+    for (std::size_t i = 0; i < image.width(); ++i) ++count[image.category(i, j)];
+  const std::size_t pixels = image.width() * image.height();
+  std::vector<std::size_t> phase_of(n, 0);
+  std::vector<std::size_t> phases;
+  for (std::size_t c = 0; c < n; ++c)
+    if (count[c] * 200 >= pixels) phases.push_back(c);
+  auto distance = [&](std::size_t a, std::size_t b) {
+    long d = 0;
+    for (int shift : {16, 8, 0}) {
+      const long x = long((colours[a] >> shift) & 0xff) - long((colours[b] >> shift) & 0xff);
+      d += x * x;
+    }
+    return d;
+  };
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < phases.size(); ++k)
+      if (distance(c, phases[k]) < distance(c, phases[best])) best = k;
+    phase_of[c] = best;
+  }
+  std::vector<phasemesh::Label_image::Category> labels(pixels);
+  for (std::size_t j = 0; j < image.height(); ++j)
+    for (std::size_t i = 0; i < image.width(); ++i)
+      labels[j * image.width() + i] = phasemesh::Label_image::Category(phase_of[image.category(i, j)]);
+  phasemesh::Label_image grouped(image.width(), image.height(), labels);
+  grouped.set_physical_size(image.physical_width(), image.physical_height());
+  image = std::move(grouped);
+  return phases.size();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  int repeats = 3;
+  std::vector<std::string> images;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else images.push_back(a);
+  }
+  if (images.empty()) {
+    std::cerr << "usage: sweep_auto [--quick] [--repeats N] IMAGE...\n";
+    return 2;
+  }
+  const std::size_t most = quick ? 30000 : 100000;
+  std::printf("image,maxscale,minscale,elements,triangles_equivalent,homogeneity_index,seconds,"
+              "microseconds_per_element,relative\n");
+  for (const std::string& path : images) {
+    try {
+      phasemesh::Label_image image = phasemesh::read_label_image(path);
+      const std::string name = std::filesystem::path(path).filename().string();
+      if (image.number_of_categories() > 64) {
+        const std::size_t before = image.number_of_categories();
+        const std::size_t phases = group_colours(image);
+        std::cerr << "sweep_auto: " << name << ": " << before << " colours grouped into " << phases << " phases\n";
+      }
+      const phasemesh::Category_runs runs(image);
+      const double unit = double(image.width()) / 484.0, maxscale = 60 * unit;
+      struct Row {
+        double minscale;
+        std::size_t elements, triangles_equivalent;
+        double index, seconds;
+      };
+      std::vector<Row> rows;
+      for (double minscale = 20 * unit; minscale >= 1.0 / 16; minscale /= 2) {
+        std::vector<double> times;
+        Mesh mesh;
+        for (int r = 0; r < repeats; ++r) {
+          Mesh out;
+          const auto start = std::chrono::steady_clock::now();
+          phasemesh::auto_skeleton(out, runs, phasemesh::parameters::maxscale(maxscale).minscale(minscale).threshold(0.9));
+          times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+          mesh = std::move(out);
+        }
+        std::sort(times.begin(), times.end());
+        const auto s = phasemesh::skeleton_statistics(mesh, runs);
+        rows.push_back({minscale, s.elements, s.triangles + 2 * s.quads, s.homogeneity_index,
+                        times[times.size() / 2]});
+        if (s.elements > most) break;
+      }
+      std::vector<double> per;
+      for (const Row& r : rows)
+        if (r.elements >= 1000 && r.elements <= 100000) per.push_back(r.seconds / double(r.elements));
+      std::sort(per.begin(), per.end());
+      const double median = per.empty() ? 0 : per[per.size() / 2];
+      for (const Row& r : rows) {
+        const double us = 1e6 * r.seconds / double(r.elements);
+        const bool in_range = r.elements >= 1000 && r.elements <= 100000;
+        std::printf("%s,%.4g,%.4g,%zu,%zu,%.5f,%.4f,%.3f,%s\n", name.c_str(), maxscale, r.minscale, r.elements,
+                    r.triangles_equivalent, r.index, r.seconds, us,
+                    in_range && median > 0 ? std::to_string(r.seconds / double(r.elements) / median).substr(0, 5).c_str()
+                                           : "");
+        std::fflush(stdout);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "sweep_auto: " << path << ": " << e.what() << '\n';
+      return 1;
+    }
+  }
+  return 0;
+}
