@@ -2,7 +2,7 @@
 // minscale sweep (issue 8: it should stay within +-30 % from 1,000 to
 // 100,000 elements), on ellipses968.png and on OOF2's 5000 x 5000 big.png.
 //
-//   sweep_auto [--quick] [--repeats N] IMAGE...
+//   sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...
 //
 // Prints CSV: image,maxscale,minscale,elements,triangles_equivalent,
 // homogeneity_index,seconds,microseconds_per_element,relative (the time per
@@ -10,7 +10,7 @@
 // maxscale is the paper's 60 W / 484; minscale halves from 20 W / 484 down
 // to where the mesh passes 100,000 elements (--quick: 30,000). `seconds` is
 // the median of N runs (default 3) of the meshing alone, under Epick, the
-// image's Category_runs built beforehand.
+// image's Category_runs built beforehand. --levels K stops after K minscales.
 //
 // An image with more than 64 colours has its colours grouped first, as an
 // OOF2 user would before meshing (big.png is small.ppm scaled up, with 3,158
@@ -78,15 +78,17 @@ std::size_t group_colours(phasemesh::Label_image& image) {
 int main(int argc, char** argv) {
   bool quick = false;
   int repeats = 3;
+  std::size_t levels = 64;
   std::vector<std::string> images;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--levels" && i + 1 < argc) levels = std::size_t(std::max(1, std::atoi(argv[++i])));
     else images.push_back(a);
   }
   if (images.empty()) {
-    std::cerr << "usage: sweep_auto [--quick] [--repeats N] IMAGE...\n";
+    std::cerr << "usage: sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...\n";
     return 2;
   }
   const std::size_t most = quick ? 30000 : 100000;
@@ -123,7 +125,7 @@ int main(int argc, char** argv) {
         const auto s = phasemesh::skeleton_statistics(mesh, runs);
         rows.push_back({minscale, s.elements, s.triangles + 2 * s.quads, s.homogeneity_index,
                         times[times.size() / 2]});
-        if (s.elements > most) break;
+        if (s.elements > most || rows.size() >= levels) break;
       }
       std::vector<double> per;
       for (const Row& r : rows)

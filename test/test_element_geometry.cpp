@@ -194,6 +194,11 @@ TEMPLATE_TEST_CASE("category areas equal brute-force clipping on random elements
     const std::size_t nx = 3 + random() % 10, ny = 3 + random() % 10, k = 1 + random() % 5;
     std::vector<Label_image::Category> categories(nx * ny);
     for (auto& c : categories) c = Label_image::Category(random() % k);
+    // Every other image repeats rows, as upscaled images do (bands of
+    // identical rows are measured as one tall row).
+    if (image_number % 2 == 1)
+      for (std::size_t j = 1; j < ny; ++j)
+        if (random() % 3 != 0) std::copy_n(&categories[(j - 1) * nx], nx, &categories[j * nx]);
     Label_image image(nx, ny, categories);
     const double width = double(nx) * (0.5 + double(random() % 4) * 0.25);
     const double height = double(ny) * (0.5 + double(random() % 4) * 0.25);

@@ -4,9 +4,10 @@
 // areas, homogeneity, transition points).
 //
 // Row j (from the bottom) is stored as the columns where a run of equal pixels
-// starts and the category of each run. Building costs one pass over the
-// pixels; memory is 8 bytes per run (a 150 x 150 image with 8 grains has a few
-// hundred runs). category(i, j) is a binary search in row j; runs_in(j, a, b)
+// starts and the category of each run, and bands of consecutive identical
+// rows are noted (measuring then goes band by band). Building costs one pass
+// over the pixels; memory is 8 bytes per run and 8 per row (a 150 x 150 image
+// with 8 grains has a few hundred runs). category(i, j) is a binary search in row j; runs_in(j, a, b)
 // lists the run starts in [a, b) in order.
 #ifndef PHASEMESH_CATEGORY_RUNS_H
 #define PHASEMESH_CATEGORY_RUNS_H
@@ -55,6 +56,13 @@ public:
       }
     }
     row_begin_.push_back(runs_.size());
+    // Groups of consecutive rows with the same runs.
+    group_first_.resize(ny);
+    group_end_.resize(ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      group_first_[j] = std::uint32_t(j > 0 && same_runs(j - 1, j) ? group_first_[j - 1] : j);
+    for (std::size_t j = ny; j-- > 0;)
+      group_end_[j] = std::uint32_t(j + 1 < ny && group_first_[j + 1] == group_first_[j] ? group_end_[j + 1] : j + 1);
   }
 
   /// The image's domain: physical size and pixel counts.
@@ -90,13 +98,25 @@ public:
     return {first, last};
   }
 
+  /// The rows [group_first(j), group_end(j)) around row j all have the same
+  /// runs as row j (a band of identical rows, as in upscaled images).
+  std::size_t group_first(std::size_t j) const {
+    PHASEMESH_precondition(j < height());
+    return group_first_[j];
+  }
+  std::size_t group_end(std::size_t j) const {
+    PHASEMESH_precondition(j < height());
+    return group_end_[j];
+  }
+
   /// Whether the pixels of columns [i0, i1] and rows [j0, j1] all have one
-  /// category; if so it is written to `c`. One binary search per row.
+  /// category; if so it is written to `c`. One binary search per band of
+  /// identical rows.
   /// Precondition: i0 <= i1 < width(), j0 <= j1 < height().
   bool uniform_box(std::size_t i0, std::size_t i1, std::size_t j0, std::size_t j1,
                    Category& c) const {
     PHASEMESH_precondition(i0 <= i1 && i1 < width() && j0 <= j1 && j1 < height());
-    for (std::size_t j = j0; j <= j1; ++j) {
+    for (std::size_t j = j0; j <= j1; j = group_end_[j]) {
       const auto r = row(j);
       const Run* after = std::upper_bound(r.first, r.second, i0, [](std::size_t column, const Run& run) {
         return column < run.start;
@@ -112,10 +132,19 @@ public:
   }
 
 private:
+  bool same_runs(std::size_t a, std::size_t b) const {
+    const auto ra = row(a), rb = row(b);
+    if (ra.second - ra.first != rb.second - rb.first) return false;
+    for (const Run *x = ra.first, *y = rb.first; x != ra.second; ++x, ++y)
+      if (x->start != y->start || x->category != y->category) return false;
+    return true;
+  }
+
   Domain domain_;
   std::size_t number_of_categories_ = 0;
   std::vector<Run> runs_;
   std::vector<std::size_t> row_begin_;
+  std::vector<std::uint32_t> group_first_, group_end_;
 };
 
 } // namespace phasemesh

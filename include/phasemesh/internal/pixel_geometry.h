@@ -210,6 +210,19 @@ private:
   // The category of local pixel (i, j), clamped to the image. Remembers the
   // run of the last lookup: the boundary walk moves one pixel at a time, so
   // most lookups stay in that run or step to its neighbour.
+  // The band of identical rows around local row j: [band_first, band_end)
+  // (rows outside the image are bands of one row).
+  long band_end(long j) const {
+    const long gj = j + P_.j0;
+    if (gj < 0 || gj >= long(runs_.height())) return j + 1;
+    return long(runs_.group_end(std::size_t(gj))) - P_.j0;
+  }
+  long band_first(long j) const {
+    const long gj = j + P_.j0;
+    if (gj < 0 || gj >= long(runs_.height())) return j;
+    return long(runs_.group_first(std::size_t(gj))) - P_.j0;
+  }
+
   const Run* run_at(long i, long j) {
     long gi = i + P_.i0, gj = j + P_.j0;
     gi = std::clamp(gi, 0L, long(runs_.width()) - 1);
@@ -254,17 +267,24 @@ private:
     const NT du = b.u - a.u;
     // The rows of the first and the last piece (a row [j, j + 1] holds the
     // pieces leaving its bottom line going up and its top line going down).
+    // A band of identical rows is crossed as one row: it ends at `line`.
     long j = up ? floor_to_long(a.v) : ceil_to_long(a.v) - 1;
     const long j_last = up ? ceil_to_long(b.v) - 1 : floor_to_long(b.v);
+    long line = 0;
+    auto band = [&] {
+      line = up ? band_end(j) : band_first(j);
+      return up ? j_last < line : j_last >= line; // the last band?
+    };
+    auto next_band = [&] { j = up ? line : line - 1; };
     if (du == NT(0)) {
       // Vertical: on a column line, the column on the left of the direction
       // of travel (inside the counter-clockwise polygon).
       long column = floor_to_long(a.u);
       if (up && NT(column) == a.u) --column;
       NT from = a.v;
-      for (;; j += up ? 1 : -1) {
-        const bool last = j == j_last;
-        const NT to = last ? b.v : NT(up ? j + 1 : j);
+      for (;; next_band()) {
+        const bool last = band();
+        const NT to = last ? b.v : NT(line);
         add_piece(run_at(column, j)->category, (a.u + a.u) * (to - from));
         if (last) return;
         from = to;
@@ -273,11 +293,11 @@ private:
     const NT du_dv = du / (b.v - a.v), dv_du = (b.v - a.v) / du;
     const bool right = du > NT(0);
     Pixel_point<NT> from = a;
-    for (;; j += up ? 1 : -1) {
-      const bool last = j == j_last;
+    for (;; next_band()) {
+      const bool last = band();
       Pixel_point<NT> to = b;
       if (!last) {
-        to.v = NT(up ? j + 1 : j);
+        to.v = NT(line);
         to.u = a.u + (to.v - a.v) * du_dv;
       }
       // The run of the row's first piece, then the run boundaries strictly
@@ -317,8 +337,10 @@ private:
     // The section at the bottom of row j is the one at the top of row j - 1.
     NT lo1(0), hi1(0);
     bool s1 = P_.horizontal_section(NT(j_begin), lo1, hi1);
-    for (long j = j_begin; j < j_end; ++j) {
-      const NT bottom(j), top(j + 1);
+    for (long j = j_begin, next = 0; j < j_end; j = next) {
+      // A band of identical rows is measured as one tall row.
+      next = (std::min)(j_end, band_end(j));
+      const NT bottom(j), top(next);
       const NT lo0 = lo1, hi0 = hi1;
       const bool s0 = s1;
       s1 = P_.horizontal_section(top, lo1, hi1);
@@ -361,8 +383,9 @@ private:
       }
       for (const Run* run = first; run != row_last_ && long(run->start) <= g_last; ++run) {
         const long L = long(run->start) - P_.i0;
-        NT value(L);
+        NT value(L * (next - j));
         if (L < f_first || L > f_last) {
+          value = NT(L);
           NT lo, hi;
           if (!P_.vertical_section(value, lo, hi)) continue;
           const NT length = (std::min)(hi, top) - (std::max)(lo, bottom);
