@@ -307,6 +307,63 @@ TEMPLATE_TEST_CASE("the modifiers' measured homogeneity answers as the exact one
   CHECK(homogeneous > 100);
 }
 
+TEST_CASE("Category_runs::uniform_box and the row bands agree with the pixels", "[areas][runs]") {
+  // Images of random rectangles (large uniform areas, so that the 16 x 16
+  // block tables answer often) and random boxes, against a pixel-by-pixel check.
+  std::mt19937 random(16u);
+  std::size_t uniform = 0, by_blocks = 0, tested = 0;
+  for (int image_number = 0; image_number < 12; ++image_number) {
+    const std::size_t nx = 20 + random() % 90, ny = 20 + random() % 90;
+    std::vector<Label_image::Category> categories(nx * ny, 0);
+    for (int r = 0; r < 6; ++r) {
+      const std::size_t x0 = random() % nx, y0 = random() % ny;
+      const std::size_t x1 = (std::min)(nx, x0 + 1 + random() % 60), y1 = (std::min)(ny, y0 + 1 + random() % 60);
+      const auto c = Label_image::Category(random() % 4);
+      for (std::size_t y = y0; y < y1; ++y)
+        for (std::size_t x = x0; x < x1; ++x) categories[y * nx + x] = c;
+    }
+    const Label_image image(nx, ny, categories);
+    const Category_runs runs(image);
+    for (std::size_t j = 0; j < ny; ++j) {
+      const std::size_t first = runs.group_first(j), end = runs.group_end(j);
+      REQUIRE(first <= j);
+      REQUIRE(j < end);
+      for (std::size_t i = 0; i < nx; ++i) {
+        REQUIRE(image.category(i, first) == image.category(i, j));
+        REQUIRE(image.category(i, end - 1) == image.category(i, j));
+      }
+      if (end < ny) {
+        bool differs = false;
+        for (std::size_t i = 0; i < nx; ++i) differs = differs || image.category(i, end) != image.category(i, j);
+        REQUIRE(differs);
+      }
+    }
+    for (int b = 0; b < 500; ++b) {
+      const std::size_t i0 = random() % nx, j0 = random() % ny;
+      const std::size_t i1 = (std::min)(nx - 1, i0 + random() % 40), j1 = (std::min)(ny - 1, j0 + random() % 40);
+      bool one = true;
+      for (std::size_t j = j0; j <= j1; ++j)
+        for (std::size_t i = i0; i <= i1; ++i) one = one && image.category(i, j) == image.category(i0, j0);
+      Category_runs::Category c = 99;
+      const bool answer = runs.uniform_box(i0, i1, j0, j1, c);
+      ++tested;
+      CHECK(answer == one);
+      if (answer) CHECK(c == image.category(i0, j0));
+      uniform += one;
+      // The block tables alone answer for boxes inside uniform blocks.
+      bool blocks_one = true;
+      const std::size_t B = Category_runs::block_size;
+      for (std::size_t j = (j0 / B) * B; j < (std::min)(ny, (j1 / B + 1) * B); ++j)
+        for (std::size_t i = (i0 / B) * B; i < (std::min)(nx, (i1 / B + 1) * B); ++i)
+          blocks_one = blocks_one && image.category(i, j) == image.category(i0, j0);
+      by_blocks += blocks_one;
+    }
+  }
+  CHECK(tested == 6000);
+  CHECK(uniform > 1000);
+  CHECK(by_blocks > 300);
+}
+
 TEMPLATE_TEST_CASE("Category_runs from the archetype equals Category_runs from a Label_image",
                    "[areas][archetype]", PHASEMESH_TEST_KERNELS) {
   using Point = typename TestType::Point_2;

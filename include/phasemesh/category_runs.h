@@ -5,9 +5,11 @@
 //
 // Row j (from the bottom) is stored as the columns where a run of equal pixels
 // starts and the category of each run, and bands of consecutive identical
-// rows are noted (measuring then goes band by band). Building costs one pass
-// over the pixels; memory is 8 bytes per run and 8 per row (a 150 x 150 image
-// with 8 grains has a few hundred runs). category(i, j) is a binary search in row j; runs_in(j, a, b)
+// rows are noted (measuring then goes band by band), and which 16 x 16 blocks
+// of pixels have one category (so that a large element inside one category is
+// recognised at once). Building costs one pass over the runs; memory is 8
+// bytes per run, 8 per row and 16 per block (a 150 x 150 image with 8 grains
+// has a few hundred runs; a 5000 x 5000 image 1.6 MB of blocks). category(i, j) is a binary search in row j; runs_in(j, a, b)
 // lists the run starts in [a, b) in order.
 #ifndef PHASEMESH_CATEGORY_RUNS_H
 #define PHASEMESH_CATEGORY_RUNS_H
@@ -63,6 +65,7 @@ public:
       group_first_[j] = std::uint32_t(j > 0 && same_runs(j - 1, j) ? group_first_[j - 1] : j);
     for (std::size_t j = ny; j-- > 0;)
       group_end_[j] = std::uint32_t(j + 1 < ny && group_first_[j + 1] == group_first_[j] ? group_end_[j + 1] : j + 1);
+    build_blocks();
   }
 
   /// The image's domain: physical size and pixel counts.
@@ -110,12 +113,14 @@ public:
   }
 
   /// Whether the pixels of columns [i0, i1] and rows [j0, j1] all have one
-  /// category; if so it is written to `c`. One binary search per band of
-  /// identical rows.
+  /// category; if so it is written to `c`. Constant time when the 16 x 16
+  /// blocks that hold the box have one category; otherwise one binary search
+  /// per band of identical rows.
   /// Precondition: i0 <= i1 < width(), j0 <= j1 < height().
   bool uniform_box(std::size_t i0, std::size_t i1, std::size_t j0, std::size_t j1,
                    Category& c) const {
     PHASEMESH_precondition(i0 <= i1 && i1 < width() && j0 <= j1 && j1 < height());
+    if (uniform_blocks(i0 / block_size, i1 / block_size, j0 / block_size, j1 / block_size, c)) return true;
     for (std::size_t j = j0; j <= j1; j = group_end_[j]) {
       const auto r = row(j);
       const Run* after = std::upper_bound(r.first, r.second, i0, [](std::size_t column, const Run& run) {
@@ -131,7 +136,66 @@ public:
     return true;
   }
 
+  /// The side of the blocks of pixels whose uniformity is tabulated.
+  static constexpr std::size_t block_size = 16;
+
 private:
+  static constexpr Category mixed = Category(-1);
+
+  // Blocks of block_size x block_size pixels: the category of each (or
+  // `mixed`), and prefix sums over the block grid of the mixed blocks and of
+  // the neighbours (left, below) of different categories, so that whether a
+  // rectangle of blocks has one category is four lookups per table.
+  void build_blocks() {
+    const std::size_t nx = width(), ny = height();
+    bx_ = (nx + block_size - 1) / block_size;
+    by_ = (ny + block_size - 1) / block_size;
+    std::vector<Category> block(bx_ * by_, 0);
+    std::vector<Category> segment(bx_);
+    for (std::size_t j = 0; j < ny; ++j) {
+      const auto r = row(j);
+      const Run* run = r.first;
+      for (std::size_t b = 0; b < bx_; ++b) {
+        const std::size_t first = b * block_size, last = (std::min)(nx, first + block_size) - 1;
+        while (run + 1 != r.second && (run + 1)->start <= first) ++run;
+        segment[b] = run + 1 != r.second && (run + 1)->start <= last ? mixed : run->category;
+      }
+      Category* out = &block[(j / block_size) * bx_];
+      for (std::size_t b = 0; b < bx_; ++b)
+        if (j % block_size == 0) out[b] = segment[b];
+        else if (out[b] != segment[b]) out[b] = mixed;
+    }
+    block_category_ = block;
+    auto table = [&](auto bad) {
+      std::vector<std::uint32_t> t((bx_ + 1) * (by_ + 1), 0);
+      for (std::size_t y = 0; y < by_; ++y)
+        for (std::size_t x = 0; x < bx_; ++x)
+          t[(y + 1) * (bx_ + 1) + x + 1] = std::uint32_t(bad(x, y) ? 1 : 0) + t[y * (bx_ + 1) + x + 1] +
+                                           t[(y + 1) * (bx_ + 1) + x] - t[y * (bx_ + 1) + x];
+      return t;
+    };
+    auto at = [&](std::size_t x, std::size_t y) { return block[y * bx_ + x]; };
+    mixed_sum_ = table([&](std::size_t x, std::size_t y) { return at(x, y) == mixed; });
+    left_sum_ = table([&](std::size_t x, std::size_t y) { return x > 0 && at(x, y) != at(x - 1, y); });
+    below_sum_ = table([&](std::size_t x, std::size_t y) { return y > 0 && at(x, y) != at(x, y - 1); });
+  }
+
+  // The number of marks of table t in blocks [x0, x1] x [y0, y1].
+  std::uint32_t block_count(const std::vector<std::uint32_t>& t, std::size_t x0, std::size_t x1, std::size_t y0,
+                            std::size_t y1) const {
+    const std::size_t w = bx_ + 1;
+    return t[(y1 + 1) * w + x1 + 1] - t[y0 * w + x1 + 1] - t[(y1 + 1) * w + x0] + t[y0 * w + x0];
+  }
+
+  // Whether blocks [x0, x1] x [y0, y1] all have one category (written to c).
+  bool uniform_blocks(std::size_t x0, std::size_t x1, std::size_t y0, std::size_t y1, Category& c) const {
+    if (block_count(mixed_sum_, x0, x1, y0, y1) != 0) return false;
+    if (x1 > x0 && block_count(left_sum_, x0 + 1, x1, y0, y1) != 0) return false;
+    if (y1 > y0 && block_count(below_sum_, x0, x1, y0 + 1, y1) != 0) return false;
+    c = block_category_[y0 * bx_ + x0];
+    return true;
+  }
+
   bool same_runs(std::size_t a, std::size_t b) const {
     const auto ra = row(a), rb = row(b);
     if (ra.second - ra.first != rb.second - rb.first) return false;
@@ -145,6 +209,9 @@ private:
   std::vector<Run> runs_;
   std::vector<std::size_t> row_begin_;
   std::vector<std::uint32_t> group_first_, group_end_;
+  std::size_t bx_ = 0, by_ = 0;
+  std::vector<Category> block_category_;
+  std::vector<std::uint32_t> mixed_sum_, left_sum_, below_sum_;
 };
 
 } // namespace phasemesh
