@@ -268,7 +268,7 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
 
   make_grid_skeleton(work, domain, grid.x_elements, grid.y_elements, pnp::geom_traits(gt));
   finish("grid");
-  bool measures_stored = false; // f:category true for every element
+  bool measures_stored = false; // f:homogeneity and f:category true for every element
 
   const Refinement_targets targets = Refinement_targets::heterogeneous_elements(threshold);
   for (std::size_t k = 0; k < grid.refinements; ++k) {

@@ -202,8 +202,7 @@ Category_areas<typename GeomTraits::FT> category_areas(const Point* corners, std
     throw Invalid_parameter("category areas are defined for legal elements only");
   internal::Category_sums<NT> sums;
   internal::pixel_category_areas<NT>(corners, n, runs, gt, sums);
-  const Domain& d = runs.domain();
-  const NT pixel_area = (NT(d.width) / NT(double(d.pixels_x))) * (NT(d.height) / NT(double(d.pixels_y)));
+  const NT pixel_area = internal::pixel_area_of<NT>(runs.domain());
   Category_areas<FT> result;
   NT total(0);
   for (const auto& [category, area] : sums.entries()) {
