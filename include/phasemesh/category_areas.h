@@ -121,7 +121,7 @@ struct Dominant_area {
   int category = 0;
 
   Dominant_area(const Category_sums<NT>& sums, const NT& pixel_area) {
-    for (const auto& [c, area] : sums.entries()) {
+    for (const auto& [c, area] : sums) {
       if (area == NT(0)) continue;
       const NT physical = area * pixel_area;
       total += physical;
@@ -205,7 +205,7 @@ Category_areas<typename GeomTraits::FT> category_areas(const Point* corners, std
   const NT pixel_area = internal::pixel_area_of<NT>(runs.domain());
   Category_areas<FT> result;
   NT total(0);
-  for (const auto& [category, area] : sums.entries()) {
+  for (const auto& [category, area] : sums) {
     if (area == NT(0)) continue;
     const NT physical = area * pixel_area;
     total += physical;

@@ -75,8 +75,6 @@ public:
   /// The (category, sum) pairs by increasing category.
   const Entry* begin() const { return data(); }
   const Entry* end() const { return data() + size_; }
-  std::size_t size() const { return size_; }
-  const Category_sums& entries() const { return *this; }
   void clear() {
     size_ = 0;
     heap_.clear();
@@ -84,8 +82,9 @@ public:
 
 private:
   static constexpr std::size_t in_place = 6;
-  Entry* data() { return size_ > in_place || !heap_.empty() ? heap_.data() : local_; }
-  const Entry* data() const { return size_ > in_place || !heap_.empty() ? heap_.data() : local_; }
+  // The heap holds the entries once there were more than in_place of them.
+  Entry* data() { return heap_.empty() ? local_ : heap_.data(); }
+  const Entry* data() const { return heap_.empty() ? local_ : heap_.data(); }
 
   Entry local_[in_place];
   std::size_t size_ = 0;
