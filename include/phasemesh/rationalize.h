@@ -8,7 +8,11 @@
 // Each iteration runs each rationalizer once, in the order given. A
 // rationalizer shuffles the target elements and, for each one not removed or
 // replaced earlier in its pass, proposes changes; the acceptance criterion
-// picks one or none.
+// picks one or none. As in OOF2 (rationalize.py with the criterion's
+// addSubstitute), an element that a merge replaced by itself less the merged
+// node joins the end of the pass when the criterion asks for a decrease
+// (average_energy, limited_average_energy), so a chain of slivers along a
+// phase boundary goes in one pass; elements made anew wait for the next.
 // - Remove Short Sides (quads; ratio, OOF2 5.0): with the sides sorted
 //   L1 <= L2 <= L3 <= L4, if L2 >= ratio L1, merge one node of the shortest
 //   side into the other (either way: the quad becomes a triangle, its
@@ -275,7 +279,8 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
       std::vector<Face> order = internal::element_target_list(mover, targets);
       random.shuffle(order);
       std::set<Face> done;
-      for (Face f : order) {
+      for (std::size_t next = 0; next < order.size(); ++next) {
+        const Face f = order[next];
         if (mesh.is_removed(f) || done.count(f)) continue;
         const auto candidates = which == 0 ? worker.short_sides(f) : which == 1 ? worker.wide_quads(f) : worker.bad_triangles(f);
         if (candidates.empty()) continue;
@@ -284,9 +289,18 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         for (const auto& c : candidates) changes.push_back(internal::evaluate_local_change(mover, mesh, c));
         const auto choice = choose_change(criterion, changes);
         if (!choice) continue;
-        for (Face removed : candidates[*choice].remove) done.insert(removed);
-        if (const auto added = internal::apply_local_change(mover, mesh, candidates[*choice])) {
-          for (Face a : *added) done.insert(a);
+        const auto& chosen = candidates[*choice];
+        // As OOF2's Rationalizer: an element standing for one not yet
+        // processed in this pass (the same element with a node merged away)
+        // joins the pass when the criterion asks for a decrease (OOF2's
+        // addSubstitute); elements inserted anew are not in the pass.
+        std::vector<bool> join;
+        for (Face old : chosen.replaces)
+          join.push_back(old != Mesh::null_face() && criterion.needs_decrease() && !done.count(old));
+        for (Face removed : chosen.remove) done.insert(removed);
+        if (const auto added = internal::apply_local_change(mover, mesh, chosen)) {
+          for (std::size_t k = 0; k < join.size(); ++k)
+            if (join[k]) order.push_back((*added)[k]);
           ++report.accepted;
         }
       }
