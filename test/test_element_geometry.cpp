@@ -307,11 +307,11 @@ TEMPLATE_TEST_CASE("the modifiers' measured homogeneity answers as the exact one
   CHECK(homogeneous > 100);
 }
 
-TEST_CASE("Category_runs::uniform_box and the row bands agree with the pixels", "[areas][runs]") {
+TEST_CASE("Category_runs::uniform_box, the row bands and for_each_change agree with the pixels", "[areas][runs]") {
   // Images of random rectangles (large uniform areas, so that the 16 x 16
   // block tables answer often) and random boxes, against a pixel-by-pixel check.
   std::mt19937 random(16u);
-  std::size_t uniform = 0, by_blocks = 0, tested = 0;
+  std::size_t uniform = 0, by_blocks = 0, tested = 0, changes = 0, merged = 0;
   for (int image_number = 0; image_number < 12; ++image_number) {
     const std::size_t nx = 20 + random() % 90, ny = 20 + random() % 90;
     std::vector<Label_image::Category> categories(nx * ny, 0);
@@ -357,11 +357,35 @@ TEST_CASE("Category_runs::uniform_box and the row bands agree with the pixels", 
         for (std::size_t i = (i0 / B) * B; i < (std::min)(nx, (i1 / B + 1) * B); ++i)
           blocks_one = blocks_one && image.category(i, j) == image.category(i0, j0);
       by_blocks += blocks_one;
+      // for_each_change lists the rows in (j0, j1] that differ from the row
+      // below within [i0, i1], in order; and stops when told to.
+      std::vector<std::size_t> expected, listed;
+      for (std::size_t j = j0 + 1; j <= j1; ++j) {
+        bool differs = false;
+        for (std::size_t i = i0; i <= i1; ++i) differs = differs || image.category(i, j) != image.category(i, j - 1);
+        if (differs) expected.push_back(j);
+      }
+      runs.for_each_change(j0, j1 + 1, i0, i1, [&](std::size_t j) {
+        listed.push_back(j);
+        return true;
+      });
+      CHECK(listed == expected);
+      changes += expected.size();
+      std::size_t band_starts = 0;
+      for (std::size_t j = j0 + 1; j <= j1; ++j) band_starts += runs.group_first(j) == j;
+      merged += expected.size() < band_starts;
+      if (!expected.empty()) {
+        std::size_t calls = 0;
+        runs.for_each_change(j0, j1 + 1, i0, i1, [&](std::size_t) { return ++calls < 1; });
+        CHECK(calls == 1);
+      }
     }
   }
   CHECK(tested == 6000);
   CHECK(uniform > 1000);
   CHECK(by_blocks > 300);
+  CHECK(changes > 1000);
+  CHECK(merged > 300); // bands that differ only outside the columns count as one
 }
 
 TEMPLATE_TEST_CASE("Category_runs from the archetype equals Category_runs from a Label_image",

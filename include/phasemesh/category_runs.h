@@ -5,10 +5,12 @@
 //
 // Row j (from the bottom) is stored as the columns where a run of equal pixels
 // starts and the category of each run, and bands of consecutive identical
-// rows are noted (measuring then goes band by band), and which 16 x 16 blocks
-// of pixels have one category (so that a large element inside one category is
+// rows are noted (measuring then goes band by band), with the columns where
+// the rows of two neighbouring bands differ (so that an element spans the
+// bands that differ only outside it as one), and which 16 x 16 blocks of
+// pixels have one category (so that a large element inside one category is
 // recognised at once). Building costs one pass over the runs; memory is 8
-// bytes per run, 8 per row and 16 per block (a 150 x 150 image with 8 grains
+// bytes per run, 16 per row, 16 per band, 8 per change between bands and 16 per block (a 150 x 150 image with 8 grains
 // has a few hundred runs; a 5000 x 5000 image 1.6 MB of blocks). category(i, j) is a binary search in row j; runs_in(j, a, b)
 // lists the run starts in [a, b) in order.
 #ifndef PHASEMESH_CATEGORY_RUNS_H
@@ -65,6 +67,9 @@ public:
       group_first_[j] = std::uint32_t(j > 0 && same_runs(j - 1, j) ? group_first_[j - 1] : j);
     for (std::size_t j = ny; j-- > 0;)
       group_end_[j] = std::uint32_t(j + 1 < ny && group_first_[j + 1] == group_first_[j] ? group_end_[j + 1] : j + 1);
+    for (std::size_t j = 1; j < ny; ++j)
+      if (group_first_[j] == j) note_changes(j - 1, j);
+    band_starts_.push_back(Band_start{std::uint32_t(ny), 0, 0, std::uint32_t(changes_.size())}); // sentinel
     build_blocks();
   }
 
@@ -112,28 +117,50 @@ public:
     return group_end_[j];
   }
 
+  /// Calls f(j) for each row j in (j_first, j_end), in order, whose pixels in
+  /// columns [i0, i1] are not those of row j - 1, until f returns false:
+  /// where an element spanning those columns meets new pixels (bands of
+  /// identical rows that differ only elsewhere count as one). Costs a few
+  /// comparisons per band.
+  template <class F>
+  void for_each_change(std::size_t j_first, std::size_t j_end, std::size_t i0, std::size_t i1, F&& f) const {
+    const Band_start* b = std::upper_bound(band_starts_.data(), band_starts_.data() + band_starts_.size() - 1, j_first,
+                                           [](std::size_t j, const Band_start& x) { return j < x.row; });
+    for (; b->row < j_end; ++b) {
+      if (b->last < i0 || b->first > i1) continue; // every change lies outside the columns
+      const Change* first = changes_.data() + b->changes;
+      const Change* last = changes_.data() + (b + 1)->changes;
+      const Change* c = std::lower_bound(first, last, i0, [](const Change& x, std::size_t i) { return x.last < i; });
+      if (c != last && c->first <= i1 && !f(std::size_t(b->row))) return;
+    }
+  }
+
   /// Whether the pixels of columns [i0, i1] and rows [j0, j1] all have one
   /// category; if so it is written to `c`. Constant time when the 16 x 16
   /// blocks that hold the box have one category; otherwise one binary search
-  /// per band of identical rows.
+  /// per row where the box's columns change.
   /// Precondition: i0 <= i1 < width(), j0 <= j1 < height().
   bool uniform_box(std::size_t i0, std::size_t i1, std::size_t j0, std::size_t j1,
                    Category& c) const {
     PHASEMESH_precondition(i0 <= i1 && i1 < width() && j0 <= j1 && j1 < height());
     if (uniform_blocks(i0 / block_size, i1 / block_size, j0 / block_size, j1 / block_size, c)) return true;
-    for (std::size_t j = j0; j <= j1; j = group_end_[j]) {
+    // Row j0, then the rows where the columns change.
+    auto one_run = [&](std::size_t j, Category& here) {
       const auto r = row(j);
       const Run* after = std::upper_bound(r.first, r.second, i0, [](std::size_t column, const Run& run) {
         return column < run.start;
       });
-      if (after != r.second && after->start <= i1) return false;
-      const Category here = (after - 1)->category;
-      if (j == j0)
-        c = here;
-      else if (here != c)
-        return false;
-    }
-    return true;
+      here = (after - 1)->category;
+      return after == r.second || after->start > i1;
+    };
+    if (!one_run(j0, c)) return false;
+    bool uniform = true;
+    for_each_change(j0, j1 + 1, i0, i1, [&](std::size_t j) {
+      Category here = 0;
+      uniform = one_run(j, here) && here == c;
+      return uniform;
+    });
+    return uniform;
   }
 
   /// The side of the blocks of pixels whose uniformity is tabulated.
@@ -196,6 +223,41 @@ private:
     return true;
   }
 
+  // Columns [first, last] where two consecutive rows differ.
+  struct Change {
+    std::uint32_t first, last;
+  };
+
+  // The first row of a band (not the bottom one): the columns [first, last]
+  // holding every change from the row below, and where its changes begin.
+  struct Band_start {
+    std::uint32_t row, first, last, changes;
+  };
+
+  // Notes the column ranges where rows a and b = a + 1 differ, merged, in
+  // order, and b as a band start.
+  void note_changes(std::size_t a, std::size_t b) {
+    const std::size_t nx = width(), begin = changes_.size();
+    const auto ra = row(a), rb = row(b);
+    const Run *x = ra.first, *y = rb.first;
+    for (std::size_t column = 0; column < nx;) {
+      const std::size_t x_end = x + 1 != ra.second ? (x + 1)->start : nx;
+      const std::size_t y_end = y + 1 != rb.second ? (y + 1)->start : nx;
+      const std::size_t end = (std::min)(x_end, y_end);
+      if (x->category != y->category) {
+        if (changes_.size() > begin && changes_.back().last + 1 == column)
+          changes_.back().last = std::uint32_t(end - 1);
+        else
+          changes_.push_back(Change{std::uint32_t(column), std::uint32_t(end - 1)});
+      }
+      column = end;
+      if (x_end == end && x + 1 != ra.second) ++x;
+      if (y_end == end && y + 1 != rb.second) ++y;
+    }
+    PHASEMESH_assertion(changes_.size() > begin); // the rows differ
+    band_starts_.push_back(Band_start{std::uint32_t(b), changes_[begin].first, changes_.back().last, std::uint32_t(begin)});
+  }
+
   bool same_runs(std::size_t a, std::size_t b) const {
     const auto ra = row(a), rb = row(b);
     if (ra.second - ra.first != rb.second - rb.first) return false;
@@ -209,6 +271,8 @@ private:
   std::vector<Run> runs_;
   std::vector<std::size_t> row_begin_;
   std::vector<std::uint32_t> group_first_, group_end_;
+  std::vector<Band_start> band_starts_; // and a sentinel at row height()
+  std::vector<Change> changes_;
   std::size_t bx_ = 0, by_ = 0;
   std::vector<Category> block_category_;
   std::vector<std::uint32_t> mixed_sum_, left_sum_, below_sum_;

@@ -27,7 +27,7 @@ Node_move_report smooth_nodes(Mesh& mesh, const Category_runs& runs, const Named
     return [&mover](auto v) {
       return std::vector<typename std::decay_t<decltype(mover)>::Moves>{{{v, mover.neighbour_average(v)}}};
     };
-  }, stored_homogeneity_current);
+  }, stored_homogeneity_current, true);
 }
 
 } // namespace internal

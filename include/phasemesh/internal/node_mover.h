@@ -350,10 +350,16 @@ private:
 /// shuffles the targets and, for each, asks `trials(v)` for candidate move
 /// sets, evaluates them and lets the criterion (and, with temperature T > 0,
 /// the Metropolis rule exp(-deltaE / T) > r) decide.
+///
+/// `repeatable_trials`: trials(v) depends only on the nodes of the elements
+/// at v (Smooth's neighbour average, Snap Anneal's transition points). Then,
+/// at T = 0, a node whose trials were refused and none of whose elements has
+/// changed since would be refused again: it is counted as refused without
+/// evaluating its trials again. The result is the same, move for move.
 template <class Mesh, class GeomTraits, class Visitor, class Trials>
 Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh, GeomTraits>& mover,
                               const Node_targets& targets, const Iteration_control& control,
-                              double temperature, Random& random, Trials&& trials) {
+                              double temperature, Random& random, Trials&& trials, bool repeatable_trials = false) {
   control.check();
   if (!(temperature >= 0) || !std::isfinite(temperature))
     throw Invalid_parameter("the temperature must be a finite number >= 0");
@@ -362,6 +368,16 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
   report.energy_before = mover.total_energy();
   std::vector<typename Mesh::Vertex_index> nodes;
   std::size_t failures = 0;
+  // refused[v]: 0 unknown, 1 refused, 2 refused with every trial illegal; reset
+  // when a node of an element at v moves
+  const bool skip_refused = repeatable_trials && temperature == 0;
+  std::vector<unsigned char> refused_before(skip_refused ? mover.mesh().num_vertices() : 0, 0);
+  auto changed_around = [&](typename Mesh::Vertex_index moved) {
+    Mesh& mesh = mover.mesh();
+    for (auto h : CGAL::halfedges_around_target(mesh.halfedge(moved), mesh))
+      if (!mesh.is_border(h))
+        for (auto w : CGAL::vertices_around_face(h, mesh)) refused_before[std::size_t(w)] = 0;
+  };
   for (std::size_t iteration = 0; iteration < control.cap(); ++iteration) {
     if (iteration == 0 || targets.kind == Node_targets::Kind::heterogeneous_elements) nodes = mover.targets(targets);
     random.shuffle(nodes);
@@ -369,6 +385,12 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
     std::size_t accepted = 0, refused = 0;
     double reduction = 0;
     for (auto v : nodes) {
+      if (skip_refused && refused_before[std::size_t(v)]) {
+        ++report.moves_tried;
+        ++refused;
+        ++(refused_before[std::size_t(v)] == 2 ? report.rejected_illegal : report.rejected);
+        continue;
+      }
       const auto candidates = trials(v);
       if (candidates.empty()) continue;
       std::vector<Trial_change> changes;
@@ -384,11 +406,14 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
         mover.commit(candidates[*choice]);
         ++accepted;
         reduction -= changes[*choice].delta_energy;
+        if (skip_refused)
+          for (const auto& move : candidates[*choice]) changed_around(move.first);
       } else {
         ++refused;
         const bool all_illegal =
             std::all_of(changes.begin(), changes.end(), [](const Trial_change& c) { return !c.legal; });
         ++(all_illegal ? report.rejected_illegal : report.rejected);
+        if (skip_refused) refused_before[std::size_t(v)] = all_illegal ? 2 : 1;
       }
     }
     report.accepted += accepted;
@@ -470,7 +495,7 @@ Node_mover_parameters node_mover_parameters(const NamedParameters& np) {
 template <class Mesh, class NamedParameters, class MakeTrials>
 Node_move_report run_node_mover(const char* name, Mesh& mesh, const Category_runs& runs,
                                 const NamedParameters& np, bool use_temperature, MakeTrials&& make_trials,
-                                bool stored_homogeneity_current = false) {
+                                bool stored_homogeneity_current = false, bool repeatable_trials = false) {
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
   const Node_mover_parameters p = node_mover_parameters(np);
@@ -479,7 +504,7 @@ Node_move_report run_node_mover(const char* name, Mesh& mesh, const Category_run
   Random random(p.seed);
   auto trials = make_trials(mover, random, p);
   return fiddle_nodes(name, visitor_of(np), mover, p.targets, p.control, use_temperature ? p.temperature : 0.0,
-                      random, trials);
+                      random, trials, repeatable_trials);
 }
 
 } // namespace internal

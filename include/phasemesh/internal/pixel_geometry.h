@@ -1,7 +1,7 @@
 // phasemesh/internal/pixel_geometry.h -- the worker behind category_areas():
 // exact category areas of a convex polygon over the pixel grid, at a cost that
-// grows with the number of pixel rows the polygon spans plus the runs of equal
-// pixels it crosses. Not documented API.
+// grows with the number of bands of pixel rows the polygon meets plus the runs
+// of equal pixels it crosses. Not documented API.
 //
 // Method. Work in pixel coordinates (u, v) = (x / dx, y / dy), shifted by an
 // integer offset so that the polygon starts near the origin (for the
@@ -23,10 +23,15 @@
 // categories, so each row visits the run boundaries between its extreme
 // lines: a line covering the whole row adds L, one near P's boundary L times
 // its exact length inside the row.
+// A "row" above is really a band: consecutive pixel rows that are the same
+// within the columns of P's bounding box (Category_runs notes where
+// neighbouring rows differ), measured as one tall row; a polygon spanning 200
+// rows of a staircase that steps elsewhere meets a few bands, not 200 rows.
 // Before all this, uniform_bounding_box() settles the common case of a
 // polygon whose bounding box lies in one category: one shoelace area.
-// Cost: O(rows + runs crossed), each step a few arithmetic operations; one
-// binary search per row.
+// Cost: O(bands + runs crossed), each step a few arithmetic operations; one
+// binary search per band, a few comparisons per band of the image's rows
+// that P spans.
 #ifndef PHASEMESH_INTERNAL_PIXEL_GEOMETRY_H
 #define PHASEMESH_INTERNAL_PIXEL_GEOMETRY_H
 
@@ -190,6 +195,55 @@ bool uniform_bounding_box(const Pixel_polygon<NT>& P, const Category_runs& runs,
   return true;
 }
 
+/// The bands of a polygon or of one of its edges: image rows [g_lo, g_hi)
+/// cut where two neighbouring rows differ within given columns
+/// (Category_runs::for_each_change), so that each band has the pixels of its
+/// first row there. A few cuts are kept in place, more on the heap.
+class Column_bands {
+public:
+  void fill(const Category_runs& runs, long g_lo, long g_hi, long i_first, long i_last) {
+    size_ = 0;
+    at_ = 0;
+    push_back(g_lo);
+    runs.for_each_change(std::size_t(g_lo), std::size_t(g_hi), std::size_t(i_first), std::size_t(i_last),
+                         [&](std::size_t j) {
+                           push_back(long(j));
+                           return true;
+                         });
+    if (g_hi > back()) push_back(g_hi);
+  }
+  /// Whether row gj lies in [g_lo, g_hi).
+  bool covers(long gj) const { return gj >= (*this)[0] && gj < back(); }
+  /// The band [first(gj), end(gj)) holding row gj. Precondition: covers(gj).
+  long first(long gj) { return (*this)[band_of(gj)]; }
+  long end(long gj) { return (*this)[band_of(gj) + 1]; }
+
+private:
+  void push_back(long row) {
+    if (size_ < in_place) {
+      first_[size_] = row;
+    } else {
+      if (size_ == in_place) more_.assign(first_, first_ + in_place);
+      more_.push_back(row);
+    }
+    ++size_;
+  }
+  long operator[](std::size_t k) const { return size_ <= in_place ? first_[k] : more_[k]; }
+  long back() const { return (*this)[size_ - 1]; }
+  // k with cut k <= gj < cut k + 1; the walks go band by band, so the search
+  // starts from the last answer.
+  std::size_t band_of(long gj) {
+    while ((*this)[at_] > gj) --at_;
+    while ((*this)[at_ + 1] <= gj) ++at_;
+    return at_;
+  }
+
+  static constexpr std::size_t in_place = 32;
+  long first_[in_place];
+  std::vector<long> more_;
+  std::size_t size_ = 0, at_ = 0;
+};
+
 template <class NT>
 class Category_area_worker {
 public:
@@ -198,6 +252,10 @@ public:
     : P_(polygon), runs_(runs), sums_(sums) {}
 
   void run() {
+    // The polygon's bands: within its bounding box's columns (and one more on
+    // each side, where an edge on a pixel line looks) every band has the
+    // pixels of its first row.
+    fill_bands(bands_, P_.vmin, P_.vmax, P_.umin - NT(1), P_.umax + NT(1));
     for (std::size_t k = 0; k < P_.n; ++k) boundary_edge(P_.p[k], P_.p[(k + 1) % P_.n]);
     flush();
     vertical_lines();
@@ -206,22 +264,31 @@ public:
 private:
   using Run = Category_runs::Run;
 
+  // The bands of the local rows [v0, v1) of the image within the local
+  // columns [u0, u1) (clamped to the image).
+  void fill_bands(Column_bands& bands, const NT& v0, const NT& v1, const NT& u0, const NT& u1) const {
+    const long w = long(runs_.width()), h = long(runs_.height());
+    const long g_lo = std::clamp(floor_to_long(v0) + P_.j0, 0L, h);
+    const long g_hi = std::clamp(ceil_to_long(v1) + P_.j0, g_lo, h);
+    const long i_first = std::clamp(floor_to_long(u0) + P_.i0, 0L, w - 1);
+    const long i_last = std::clamp(ceil_to_long(u1) - 1 + P_.i0, i_first, w - 1);
+    bands.fill(runs_, g_lo, g_hi, i_first, i_last);
+  }
+
+  // The band around local row j: [band_first, band_end) (rows outside the
+  // image, or outside the bands' rows, are bands of one row).
+  long band_end(Column_bands& bands, long j) const {
+    const long gj = j + P_.j0;
+    return bands.covers(gj) ? bands.end(gj) - P_.j0 : j + 1;
+  }
+  long band_first(Column_bands& bands, long j) const {
+    const long gj = j + P_.j0;
+    return bands.covers(gj) ? bands.first(gj) - P_.j0 : j;
+  }
+
   // The category of local pixel (i, j), clamped to the image. Remembers the
   // run of the last lookup: the boundary walk moves one pixel at a time, so
   // most lookups stay in that run or step to its neighbour.
-  // The band of identical rows around local row j: [band_first, band_end)
-  // (rows outside the image are bands of one row).
-  long band_end(long j) const {
-    const long gj = j + P_.j0;
-    if (gj < 0 || gj >= long(runs_.height())) return j + 1;
-    return long(runs_.group_end(std::size_t(gj))) - P_.j0;
-  }
-  long band_first(long j) const {
-    const long gj = j + P_.j0;
-    if (gj < 0 || gj >= long(runs_.height())) return j;
-    return long(runs_.group_first(std::size_t(gj))) - P_.j0;
-  }
-
   const Run* run_at(long i, long j) {
     long gi = i + P_.i0, gj = j + P_.j0;
     gi = std::clamp(gi, 0L, long(runs_.width()) - 1);
@@ -271,7 +338,7 @@ private:
     const long j_last = up ? ceil_to_long(b.v) - 1 : floor_to_long(b.v);
     long line = 0;
     auto band = [&] {
-      line = up ? band_end(j) : band_first(j);
+      line = up ? band_end(bands_, j) : band_first(bands_, j);
       return up ? j_last < line : j_last >= line; // the last band?
     };
     auto next_band = [&] { j = up ? line : line - 1; };
@@ -338,7 +405,7 @@ private:
     bool s1 = P_.horizontal_section(NT(j_begin), lo1, hi1);
     for (long j = j_begin, next = 0; j < j_end; j = next) {
       // A band of identical rows is measured as one tall row.
-      next = (std::min)(j_end, band_end(j));
+      next = (std::min)(j_end, band_end(bands_, j));
       const NT bottom(j), top(next);
       const NT lo0 = lo1, hi0 = hi1;
       const bool s0 = s1;
@@ -400,6 +467,7 @@ private:
   const Pixel_polygon<NT>& P_;
   const Category_runs& runs_;
   Category_sums<NT>& sums_;
+  Column_bands bands_;
   long cursor_row_ = -1;
   const Run* row_first_ = nullptr;
   const Run* row_last_ = nullptr;
