@@ -2,15 +2,18 @@
 // minscale sweep (issue 8: it should stay within +-30 % from 1,000 to
 // 100,000 elements), on ellipses968.png and on OOF2's 5000 x 5000 big.png.
 //
-//   sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...
+//   sweep_auto [--quick] [--repeats N] [--min-seconds S] [--levels K] IMAGE...
 //
 // Prints CSV: image,maxscale,minscale,elements,triangles_equivalent,
 // homogeneity_index,seconds,microseconds_per_element,relative (the time per
 // element over the image's median, in the elements range 1,000-100,000).
 // maxscale is the paper's 60 W / 484; minscale halves from 20 W / 484 down
 // to where the mesh passes 100,000 elements (--quick: 30,000). `seconds` is
-// the median of N runs (default 3) of the meshing alone, under Epick, the
-// image's Category_runs built beforehand. --levels K stops after K minscales.
+// the median of the runs of the meshing alone, under Epick, the image's
+// Category_runs built beforehand: at least N runs (default 3), and more until
+// they add up to S seconds (default 1; this shared machine's timings of a few
+// milliseconds vary by 10-30 % from run to run, so the cheap levels get many
+// runs). --levels K stops after K minscales.
 //
 // An image with more than 64 colours has its colours grouped first, as an
 // OOF2 user would before meshing (big.png is small.ppm scaled up, with 3,158
@@ -78,17 +81,19 @@ std::size_t group_colours(phasemesh::Label_image& image) {
 int main(int argc, char** argv) {
   bool quick = false;
   int repeats = 3;
+  double min_seconds = 1.0;
   std::size_t levels = 64;
   std::vector<std::string> images;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--min-seconds" && i + 1 < argc) min_seconds = std::atof(argv[++i]);
     else if (a == "--levels" && i + 1 < argc) levels = std::size_t(std::max(1, std::atoi(argv[++i])));
     else images.push_back(a);
   }
   if (images.empty()) {
-    std::cerr << "usage: sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...\n";
+    std::cerr << "usage: sweep_auto [--quick] [--repeats N] [--min-seconds S] [--levels K] IMAGE...\n";
     return 2;
   }
   const std::size_t most = quick ? 30000 : 100000;
@@ -114,11 +119,13 @@ int main(int argc, char** argv) {
       for (double minscale = 20 * unit; minscale >= 1.0 / 16; minscale /= 2) {
         std::vector<double> times;
         Mesh mesh;
-        for (int r = 0; r < repeats; ++r) {
+        double spent = 0;
+        for (int r = 0; r < repeats || spent < min_seconds; ++r) {
           Mesh out;
           const auto start = std::chrono::steady_clock::now();
           phasemesh::auto_skeleton(out, runs, phasemesh::parameters::maxscale(maxscale).minscale(minscale).threshold(0.9));
           times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+          spent += times.back();
           mesh = std::move(out);
         }
         std::sort(times.begin(), times.end());

@@ -125,6 +125,35 @@ TEMPLATE_TEST_CASE("smooth from modsecond reaches OOF2's shape energy", "[smooth
   CHECK(s.homogeneity_index >= 0.93);
 }
 
+TEMPLATE_TEST_CASE("smooth's memory of refused nodes changes nothing", "[smooth]", PHASEMESH_TEST_KERNELS) {
+  // Smooth does not try again a node it refused while none of its elements
+  // has changed; the loop that tries every node every time gives the same
+  // mesh, move for move, and the same counts.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  const Mesh before = load<Mesh>("modsecond");
+  const auto np = params::acceptance_criterion(Acceptance_criterion::average_energy(0.3))
+                      .iteration_control(Iteration_control::fixed(8))
+                      .random_seed(4);
+  Mesh remembering = before, forgetting = before;
+  const auto a = phasemesh::smooth(remembering, runs, np);
+  const auto b = phasemesh::internal::run_node_mover(
+      "smooth", forgetting, runs, np, true,
+      [](auto& mover, phasemesh::internal::Random&, const auto&) {
+        return [&mover](auto v) {
+          return std::vector<typename std::decay_t<decltype(mover)>::Moves>{{{v, mover.neighbour_average(v)}}};
+        };
+      },
+      false, false);
+  CHECK(points_of(remembering) == points_of(forgetting));
+  CHECK(a.accepted == b.accepted);
+  CHECK(a.rejected == b.rejected);
+  CHECK(a.rejected_illegal == b.rejected_illegal);
+  CHECK(a.moves_tried == b.moves_tried);
+  CHECK(a.accepted > 0);
+  CHECK(a.rejected > 100); // most refusals in the later iterations are remembered ones
+}
+
 TEMPLATE_TEST_CASE("fix_illegal_elements leaves no illegal element", "[fix_illegal][oof2]", PHASEMESH_TEST_KERNELS) {
   using Mesh = phasemesh::Skeleton<TestType>;
   phasemesh::Label_image one(10, 10);
