@@ -10,9 +10,10 @@
 // bands that differ only outside it as one), and which 16 x 16 blocks of
 // pixels have one category (so that a large element inside one category is
 // recognised at once). Building costs one pass over the runs; memory is 8
-// bytes per run, 16 per row, 16 per band, 8 per change between bands and 16 per block (a 150 x 150 image with 8 grains
-// has a few hundred runs; a 5000 x 5000 image 1.6 MB of blocks). category(i, j) is a binary search in row j; runs_in(j, a, b)
-// lists the run starts in [a, b) in order.
+// bytes per run, 16 per row, 16 per band, 8 per change between bands and 16
+// per block (a 150 x 150 image with 8 grains has a few hundred runs; a
+// 5000 x 5000 image 1.6 MB of blocks). category(i, j) is a binary search in
+// row j; runs_starting_in(j, a, b) lists the run starts in [a, b) in order.
 #ifndef PHASEMESH_CATEGORY_RUNS_H
 #define PHASEMESH_CATEGORY_RUNS_H
 
@@ -122,8 +123,10 @@ public:
   /// where an element spanning those columns meets new pixels (bands of
   /// identical rows that differ only elsewhere count as one). Costs a few
   /// comparisons per band.
+  /// Precondition: j_end <= height(), i0 <= i1.
   template <class F>
   void for_each_change(std::size_t j_first, std::size_t j_end, std::size_t i0, std::size_t i1, F&& f) const {
+    PHASEMESH_precondition(j_end <= height() && i0 <= i1);
     const Band_start* b = std::upper_bound(band_starts_.data(), band_starts_.data() + band_starts_.size() - 1, j_first,
                                            [](std::size_t j, const Band_start& x) { return j < x.row; });
     for (; b->row < j_end; ++b) {

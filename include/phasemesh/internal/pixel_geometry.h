@@ -195,8 +195,8 @@ bool uniform_bounding_box(const Pixel_polygon<NT>& P, const Category_runs& runs,
   return true;
 }
 
-/// The bands of a polygon or of one of its edges: image rows [g_lo, g_hi)
-/// cut where two neighbouring rows differ within given columns
+/// The bands of a polygon: image rows [g_lo, g_hi) cut where two
+/// neighbouring rows differ within given columns
 /// (Category_runs::for_each_change), so that each band has the pixels of its
 /// first row there. A few cuts are kept in place, more on the heap.
 class Column_bands {
@@ -255,7 +255,7 @@ public:
     // The polygon's bands: within its bounding box's columns (and one more on
     // each side, where an edge on a pixel line looks) every band has the
     // pixels of its first row.
-    fill_bands(bands_, P_.vmin, P_.vmax, P_.umin - NT(1), P_.umax + NT(1));
+    fill_bands(P_.vmin, P_.vmax, P_.umin - NT(1), P_.umax + NT(1));
     for (std::size_t k = 0; k < P_.n; ++k) boundary_edge(P_.p[k], P_.p[(k + 1) % P_.n]);
     flush();
     vertical_lines();
@@ -264,26 +264,26 @@ public:
 private:
   using Run = Category_runs::Run;
 
-  // The bands of the local rows [v0, v1) of the image within the local
-  // columns [u0, u1) (clamped to the image).
-  void fill_bands(Column_bands& bands, const NT& v0, const NT& v1, const NT& u0, const NT& u1) const {
+  // bands_: the local rows [v0, v1) of the image cut where they differ within
+  // the local columns [u0, u1) (clamped to the image).
+  void fill_bands(const NT& v0, const NT& v1, const NT& u0, const NT& u1) {
     const long w = long(runs_.width()), h = long(runs_.height());
     const long g_lo = std::clamp(floor_to_long(v0) + P_.j0, 0L, h);
     const long g_hi = std::clamp(ceil_to_long(v1) + P_.j0, g_lo, h);
     const long i_first = std::clamp(floor_to_long(u0) + P_.i0, 0L, w - 1);
     const long i_last = std::clamp(ceil_to_long(u1) - 1 + P_.i0, i_first, w - 1);
-    bands.fill(runs_, g_lo, g_hi, i_first, i_last);
+    bands_.fill(runs_, g_lo, g_hi, i_first, i_last);
   }
 
   // The band around local row j: [band_first, band_end) (rows outside the
   // image, or outside the bands' rows, are bands of one row).
-  long band_end(Column_bands& bands, long j) const {
+  long band_end(long j) {
     const long gj = j + P_.j0;
-    return bands.covers(gj) ? bands.end(gj) - P_.j0 : j + 1;
+    return bands_.covers(gj) ? bands_.end(gj) - P_.j0 : j + 1;
   }
-  long band_first(Column_bands& bands, long j) const {
+  long band_first(long j) {
     const long gj = j + P_.j0;
-    return bands.covers(gj) ? bands.first(gj) - P_.j0 : j;
+    return bands_.covers(gj) ? bands_.first(gj) - P_.j0 : j;
   }
 
   // The category of local pixel (i, j), clamped to the image. Remembers the
@@ -338,7 +338,7 @@ private:
     const long j_last = up ? ceil_to_long(b.v) - 1 : floor_to_long(b.v);
     long line = 0;
     auto band = [&] {
-      line = up ? band_end(bands_, j) : band_first(bands_, j);
+      line = up ? band_end(j) : band_first(j);
       return up ? j_last < line : j_last >= line; // the last band?
     };
     auto next_band = [&] { j = up ? line : line - 1; };
@@ -405,7 +405,7 @@ private:
     bool s1 = P_.horizontal_section(NT(j_begin), lo1, hi1);
     for (long j = j_begin, next = 0; j < j_end; j = next) {
       // A band of identical rows is measured as one tall row.
-      next = (std::min)(j_end, band_end(bands_, j));
+      next = (std::min)(j_end, band_end(j));
       const NT bottom(j), top(next);
       const NT lo0 = lo1, hi0 = hi1;
       const bool s0 = s1;
