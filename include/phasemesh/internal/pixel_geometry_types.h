@@ -14,7 +14,11 @@ namespace internal {
 /// floor(x) for any exact or floating number type.
 template <class NT>
 long floor_to_long(const NT& x) {
-  if constexpr (std::is_floating_point<NT>::value) return static_cast<long>(std::floor(x));
+  if constexpr (std::is_floating_point<NT>::value) {
+    // floor without a library call (pixel coordinates are far below 2^63)
+    const long t = static_cast<long>(x);
+    return static_cast<NT>(t) > x ? t - 1 : t;
+  }
   long f = static_cast<long>(std::floor(CGAL::to_double(x)));
   while (NT(f) > x) --f;
   while (NT(f + 1) <= x) ++f;
