@@ -351,9 +351,9 @@ private:
 /// sets, evaluates them and lets the criterion (and, with temperature T > 0,
 /// the Metropolis rule exp(-deltaE / T) > r) decide.
 ///
-/// `repeatable_trials`: trials(v) depends only on the nodes of the elements
-/// at v (Smooth's neighbour average, Snap Anneal's transition points). Then,
-/// at T = 0, a node whose trials were refused and none of whose elements has
+/// `repeatable_trials` (Smooth passes it): trials(v) depends only on the
+/// nodes of the elements at v, as Smooth's neighbour average does. Then, at
+/// T = 0, a node whose trials were refused and none of whose elements has
 /// changed since would be refused again: it is counted as refused without
 /// evaluating its trials again. The result is the same, move for move.
 template <class Mesh, class GeomTraits, class Visitor, class Trials>
