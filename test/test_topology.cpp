@@ -5,9 +5,14 @@
 #include <phasemesh/category_runs.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
+#include <phasemesh/category_areas.h>
+#include <phasemesh/energy.h>
+#include <phasemesh/internal/element_points.h>
 #include <phasemesh/is_valid_skeleton.h>
+#include <phasemesh/legality.h>
 #include <phasemesh/skeleton_statistics.h>
 #include <phasemesh/merge_triangles.h>
+#include <phasemesh/smooth.h>
 #include <phasemesh/rationalize.h>
 #include <phasemesh/split_quads.h>
 #include <phasemesh/swap_edges.h>
@@ -140,4 +145,48 @@ TEMPLATE_TEST_CASE("rationalize on modsecond reproduces OOF2's", "[rationalize][
   phasemesh::Rationalizers bad;
   bad.obtuse_angle_deg = 200;
   CHECK_THROWS_AS(phasemesh::rationalize(automatic, runs, params::rationalizers(bad)), phasemesh::Invalid_parameter);
+}
+
+// Rationalize keeps the measures of the elements it adds (from the trial of
+// the change it chose) and Smooth those of a node left where it is; the
+// element maps they leave must be the measures of the elements as they are,
+// to the last bit (the same corners in the same order give the same numbers).
+TEMPLATE_TEST_CASE("the measures rationalize and smooth keep are the elements' own", "[rationalize][smooth]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Category_runs runs = small_runs(20);
+  // What the modifiers' own measurement gives (under an exact kernel it is
+  // within a few units in the last place of measure_elements' H, so it is
+  // compared with that measurement, not with measure_elements).
+  auto require_own_measures = [&](Mesh& mesh) {
+    const TestType gt;
+    const auto h = phasemesh::homogeneity_map(mesh);
+    const auto c = phasemesh::category_map(mesh);
+    const auto s = phasemesh::shape_energy_map(mesh);
+    std::size_t same = 0;
+    for (auto f : mesh.faces()) {
+      const auto e = phasemesh::internal::element_points(f, mesh, mesh.points());
+      REQUIRE(!phasemesh::is_illegal_polygon(e.point.data(), e.size, gt));
+      const auto m = phasemesh::internal::measured_homogeneity(e.point.data(), e.size, runs, gt);
+      const double shape = phasemesh::shape_energy(e.point.data(), e.size, gt);
+      same += get(h, f) == m.homogeneity && get(c, f) == m.category && get(s, f) == shape ? 1 : 0;
+    }
+    CHECK(same == mesh.number_of_faces());
+  };
+
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    INFO("seed " << seed);
+    Mesh mesh;
+    phasemesh::read_skeleton_json(reference_skeleton("modsecond"), mesh);
+    const auto criterion = params::acceptance_criterion(phasemesh::Acceptance_criterion::average_energy(0.3));
+    const auto rationalized = phasemesh::rationalize(mesh, runs, criterion.random_seed(seed));
+    REQUIRE(phasemesh::is_valid_skeleton(mesh, runs.domain()));
+    CHECK(rationalized.accepted > 0);
+    require_own_measures(mesh);
+    const auto smoothed =
+        phasemesh::smooth(mesh, runs, criterion.iteration_control(phasemesh::Iteration_control::fixed(5)).random_seed(seed));
+    REQUIRE(phasemesh::is_valid_skeleton(mesh, runs.domain()));
+    CHECK(smoothed.accepted > 0);
+    require_own_measures(mesh);
+  }
 }

@@ -41,8 +41,8 @@ bool is_illegal_polygon(const Point* p, std::size_t n, const GeomTraits& gt) {
   auto squared_length = gt.compute_squared_length_2_object();
   for (std::size_t k = 0; k < n; ++k) {
     const Point& corner = p[k];
-    const Point& next = p[(k + 1) % n];
-    const Point& prev = p[(k + n - 1) % n];
+    const Point& next = p[k + 1 == n ? 0 : k + 1];
+    const Point& prev = p[k == 0 ? n - 1 : k - 1];
     if (orientation(corner, next, prev) != CGAL::LEFT_TURN) return true;
     // In exact arithmetic cos^2 >= 1 means u x v = 0, which the orientation
     // has just excluded; in floating point it catches what rounds to 1.

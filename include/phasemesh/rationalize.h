@@ -286,7 +286,9 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         if (candidates.empty()) continue;
         ++report.candidates;
         std::vector<Trial_change> changes;
-        for (const auto& c : candidates) changes.push_back(internal::evaluate_local_change(mover, mesh, c));
+        std::vector<std::vector<typename decltype(mover)::Measure>> measures(candidates.size());
+        for (std::size_t k = 0; k < candidates.size(); ++k)
+          changes.push_back(internal::evaluate_local_change(mover, mesh, candidates[k], &measures[k]));
         const auto choice = choose_change(criterion, changes);
         if (!choice) continue;
         const auto& chosen = candidates[*choice];
@@ -298,7 +300,7 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         for (Face old : chosen.replaces)
           join.push_back(old != Mesh::null_face() && criterion.needs_decrease() && !done.count(old));
         for (Face removed : chosen.remove) done.insert(removed);
-        if (const auto added = internal::apply_local_change(mover, mesh, chosen)) {
+        if (const auto added = internal::apply_local_change(mover, mesh, chosen, &measures[*choice])) {
           for (std::size_t k = 0; k < join.size(); ++k)
             if (join[k]) order.push_back((*added)[k]);
           ++report.accepted;

@@ -3,7 +3,9 @@
 // drop nodes merged into others. Used by Rationalize. Not documented API.
 //
 // Evaluation measures the added polygons (with the moves applied) against the
-// removed elements (deltaE = mean E added - mean E removed). Applying removes
+// removed elements (deltaE = mean E added - mean E removed), and can keep
+// those measures for the change's application: an added element whose
+// corners come in the order measured is not measured again. Applying removes
 // the elements with Euler::remove_face, which also deletes nodes and edges
 // left alone; a node the new polygons need that was deleted so is made again
 // with its point, pin and mobility. If a polygon does not fit (the change
@@ -77,9 +79,13 @@ Local_change<Mesh> merge_change(const Mesh& mesh,
   return c;
 }
 
+/// Evaluates `c`; if `measures` is given, it receives the measure of each
+/// polygon of c.add (for apply_local_change).
 template <class Mover, class Mesh>
-Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_change<Mesh>& c) {
+Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_change<Mesh>& c,
+                                   std::vector<typename Mover::Measure>* measures = nullptr) {
   Trial_change change;
+  if (measures) measures->clear();
   if (c.remove.empty()) {
     change.legal = false;
     return change;
@@ -95,6 +101,7 @@ Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_c
       p.push_back(m == moved.end() ? mesh.point(v) : m->second);
     }
     const auto m = mover.measure_polygon(p);
+    if (measures) measures->push_back(m);
     if (m.illegal) change.legal = false;
     after += mover.energy(m);
     if (mover.criterion().limited()) change.after.push_back({m.homogeneity, m.shape, std::nullopt, std::nullopt});
@@ -104,9 +111,14 @@ Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_c
 }
 
 /// Applies `c`; returns the added faces, or nothing (the mesh as it was,
-/// up to node indices) if the polygons do not fit.
+/// up to node indices) if the polygons do not fit. `measures`, if given, are
+/// evaluate_local_change's measures of c.add: an added face whose corners
+/// start where its polygon does keeps its measure (the same corners in the
+/// same order give the same numbers); any other is measured when needed.
 template <class Mover, class Mesh>
-std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(Mover& mover, Mesh& mesh, const Local_change<Mesh>& c) {
+std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
+    Mover& mover, Mesh& mesh, const Local_change<Mesh>& c,
+    const std::vector<typename Mover::Measure>* measures = nullptr) {
   using Face = typename Mesh::Face_index;
   using Vertex = typename Mesh::Vertex_index;
   auto pinned = pinned_map(mesh);
@@ -139,6 +151,8 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(Mover& 
     remade[v] = w;
     return w;
   };
+  // The first corner of each added face (in the order of its polygon).
+  std::vector<Vertex> first_corner;
   auto add_all = [&](const std::vector<std::vector<Vertex>>& polygons, std::vector<Face>& added) {
     for (const auto& polygon : polygons) {
       std::vector<Vertex> live;
@@ -146,6 +160,7 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(Mover& 
       const Face f = mesh.add_face(live);
       if (f == Mesh::null_face()) return false;
       added.push_back(f);
+      first_corner.push_back(live.front());
     }
     return true;
   };
@@ -169,7 +184,13 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(Mover& 
     for (auto h : CGAL::halfedges_around_target(mesh.halfedge(w), mesh))
       if (!mesh.is_border(h)) mover.forget(mesh.face(h));
   }
-  for (Face f : added) mover.forget(f);
+  for (std::size_t k = 0; k < added.size(); ++k) {
+    const Face f = added[k];
+    if (measures && measures->size() == added.size() && mesh.target(mesh.halfedge(f)) == first_corner[k])
+      mover.remember(f, (*measures)[k]);
+    else
+      mover.forget(f);
+  }
   return added;
 }
 

@@ -54,6 +54,7 @@ public:
 
   struct Measure {
     bool valid = false;
+    bool adopted = false; ///< from the face maps (adopt_stored_homogeneity), not computed here
     bool illegal = false;
     double homogeneity = 0;
     int category = -1;
@@ -155,6 +156,11 @@ public:
         if (std::find(faces.begin(), faces.end(), f) == faces.end()) faces.push_back(f);
     double before = 0;
     for (Face f : faces) before += energy(measure(f));
+    // A trial that leaves every node where it is (Smooth's average, once a
+    // node sits at it) has the elements' own measures, if this mover
+    // computed them: the same corners give the same numbers.
+    const bool stays = std::all_of(moves.begin(), moves.end(),
+                                   [&](const auto& move) { return move.second == mesh_.point(move.first); });
     std::vector<Point> old;
     for (const auto& [v, p] : moves) {
       old.push_back(mesh_.point(v));
@@ -164,7 +170,8 @@ public:
     Trial_change change;
     double after = 0;
     for (Face f : faces) {
-      const Measure m = compute(f);
+      const Measure& own = cache_[std::size_t(f)]; // measure(f) above made it valid
+      const Measure m = stays && !own.adopted ? own : compute(f);
       pending_.push_back({f, m});
       if (m.illegal) change.legal = false;
       after += energy(m);
@@ -260,6 +267,12 @@ public:
 
   /// The dominant category of f (computed if the energy does not need it).
   int category_of(Face f) { return measure_category(f); }
+  /// Takes m (measure_polygon of f's corners, in the order element_points
+  /// gives them) as f's measure.
+  void remember(Face f, const Measure& m) {
+    if (std::size_t(f) >= cache_.size()) cache_.resize(std::size_t(f) + 1);
+    cache_[std::size_t(f)] = m;
+  }
   /// Forgets f's measure (after a topology change).
   void forget(Face f) {
     if (std::size_t(f) >= cache_.size()) cache_.resize(std::size_t(f) + 1);
@@ -279,6 +292,7 @@ public:
       Measure& m = cache_[std::size_t(f)];
       m = Measure();
       m.valid = true;
+      m.adopted = true;
       m.illegal = is_illegal_polygon(e.point.data(), e.size, gt_);
       if (m.illegal) continue;
       m.homogeneity = get(*h, f);

@@ -107,12 +107,16 @@ struct Pixel_polygon {
   /// Edge k's du/dv and dv/du (0 where undefined), set by slopes().
   NT du_dv[4]{}, dv_du[4]{};
 
+  /// The corner after corner k (`%` by a runtime n would be an integer
+  /// division, and the sections run once per band).
+  std::size_t next(std::size_t k) const { return k + 1 == n ? 0 : k + 1; }
+
   /// The polygon's area (shoelace formula, exact in NT).
   NT area() const {
     NT twice(0);
     for (std::size_t k = 0; k < n; ++k) {
       const Pixel_point<NT>& a = p[k];
-      const Pixel_point<NT>& b = p[(k + 1) % n];
+      const Pixel_point<NT>& b = p[next(k)];
       twice += a.u * b.v - b.u * a.v;
     }
     return twice / NT(2);
@@ -122,7 +126,7 @@ struct Pixel_polygon {
   void slopes() {
     for (std::size_t k = 0; k < n; ++k) {
       const Pixel_point<NT>& a = p[k];
-      const Pixel_point<NT>& b = p[(k + 1) % n];
+      const Pixel_point<NT>& b = p[next(k)];
       const NT du = b.u - a.u, dv = b.v - a.v;
       du_dv[k] = dv != NT(0) ? NT(du / dv) : NT(0);
       dv_du[k] = du != NT(0) ? NT(dv / du) : NT(0);
@@ -165,7 +169,7 @@ private:
     };
     for (std::size_t k = 0; k < n; ++k) {
       const Pixel_point<NT>& a = p[k];
-      const Pixel_point<NT>& b = p[(k + 1) % n];
+      const Pixel_point<NT>& b = p[next(k)];
       const NT& a1 = a.*along;
       const NT& b1 = b.*along;
       if (a1 == level) take(a.*across);
@@ -256,7 +260,7 @@ public:
     // each side, where an edge on a pixel line looks) every band has the
     // pixels of its first row.
     fill_bands(P_.vmin, P_.vmax, P_.umin - NT(1), P_.umax + NT(1));
-    for (std::size_t k = 0; k < P_.n; ++k) boundary_edge(P_.p[k], P_.p[(k + 1) % P_.n]);
+    for (std::size_t k = 0; k < P_.n; ++k) boundary_edge(P_.p[k], P_.p[P_.next(k)]);
     flush();
     vertical_lines();
   }
