@@ -203,6 +203,47 @@ TEMPLATE_TEST_CASE("refinement targets", "[refine]", PHASEMESH_TEST_KERNELS) {
   }
 }
 
+// auto_skeleton's refinements hand their measures to the next one
+// (internal::Refine_handover, floating-point kernels only): the skeleton and
+// its maps must be what the same refinements give measuring everything
+// again, to the last bit.
+TEMPLATE_TEST_CASE("refinements that hand their measures over give the same skeleton", "[refine]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  phasemesh::Label_image image = phasemesh::read_label_image(bundled("small.ppm"));
+  const Category_runs runs(image);
+  auto run = [&](bool hand_over) {
+    Mesh mesh;
+    phasemesh::make_grid_skeleton(mesh, phasemesh::domain_of(image), 6, 6);
+    phasemesh::internal::Refine_handover handover;
+    const auto targets = params::refinement_targets(Refinement_targets::heterogeneous_elements(0.9)).alpha(0.8);
+    for (int pass = 0; pass < 4; ++pass)
+      phasemesh::internal::refine_skeleton(mesh, runs, targets.minlength(1.0), hand_over ? &handover : nullptr);
+    phasemesh::internal::refine_skeleton(mesh, runs, targets.divider(Refinement_divider::transition_points).minlength(0.1),
+                                         hand_over ? &handover : nullptr);
+    if (hand_over && std::is_floating_point<typename TestType::FT>::value) CHECK(handover.measures.size() == mesh.number_of_faces());
+    return mesh;
+  };
+  Mesh a = run(false), b = run(true);
+  require_valid(b, phasemesh::domain_of(image));
+  REQUIRE(a.number_of_faces() == b.number_of_faces());
+  CHECK(a.number_of_faces() > 500);
+  std::vector<typename TestType::Point_2> pa, pb;
+  for (auto v : a.vertices()) pa.push_back(a.point(v));
+  for (auto v : b.vertices()) pb.push_back(b.point(v));
+  CHECK(pa == pb);
+  CHECK(element_keys(a) == element_keys(b));
+  const auto ha = phasemesh::homogeneity_map(a), hb = phasemesh::homogeneity_map(b);
+  const auto ca = phasemesh::category_map(a), cb = phasemesh::category_map(b);
+  std::size_t same = 0;
+  auto fb = b.faces().begin();
+  for (auto f : a.faces()) {
+    same += get(ha, f) == get(hb, *fb) && get(ca, f) == get(cb, *fb) ? 1 : 0;
+    ++fb;
+  }
+  CHECK(same == a.number_of_faces());
+}
+
 TEMPLATE_TEST_CASE("snap_refine is refine with transition points, and refine is deterministic",
                    "[refine][oof2]", PHASEMESH_TEST_KERNELS) {
   using Mesh = phasemesh::Skeleton<TestType>;

@@ -271,27 +271,30 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
   bool measures_stored = false; // f:homogeneity and f:category true for every element
 
   const Refinement_targets targets = Refinement_targets::heterogeneous_elements(threshold);
+  internal::Refine_handover handover; // each refinement's measures, for the next
   for (std::size_t k = 0; k < grid.refinements; ++k) {
-    refine(work, runs,
-           pnp::refinement_targets(targets)
-               .divider(Refinement_divider::bisection)
-               .minlength(steps.bisection_minlength)
-               .rule_set(steps.rule_set)
-               .alpha(steps.refine_alpha)
-               .geom_traits(gt)
-               .visitor(modifier_visitor));
+    internal::refine_skeleton(work, runs,
+                              pnp::refinement_targets(targets)
+                                  .divider(Refinement_divider::bisection)
+                                  .minlength(steps.bisection_minlength)
+                                  .rule_set(steps.rule_set)
+                                  .alpha(steps.refine_alpha)
+                                  .geom_traits(gt)
+                                  .visitor(modifier_visitor),
+                              &handover);
     measures_stored = true;
     finish("refine");
   }
   if (steps.snap_refine) {
-    refine(work, runs,
-           pnp::refinement_targets(targets)
-               .divider(Refinement_divider::transition_points)
-               .minlength(steps.snap_minlength)
-               .rule_set(steps.rule_set)
-               .alpha(steps.refine_alpha)
-               .geom_traits(gt)
-               .visitor(modifier_visitor));
+    internal::refine_skeleton(work, runs,
+                              pnp::refinement_targets(targets)
+                                  .divider(Refinement_divider::transition_points)
+                                  .minlength(steps.snap_minlength)
+                                  .rule_set(steps.rule_set)
+                                  .alpha(steps.refine_alpha)
+                                  .geom_traits(gt)
+                                  .visitor(modifier_visitor),
+                              &handover);
     measures_stored = true;
     finish("snap refine");
   }

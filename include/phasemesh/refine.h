@@ -57,10 +57,14 @@
 
 namespace phasemesh {
 
-template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
-Refine_report refine(Mesh& mesh, const Category_runs& runs,
-                     const NamedParameters& np = parameters::default_values()) {
-  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
+namespace internal {
+
+/// Refine without the strong guarantee; `handover`, if given, carries the
+/// element measures from one call to the next on the same skeleton
+/// (Refine_handover; auto_skeleton's refinement steps).
+template <class Mesh, class NamedParameters>
+Refine_report refine_skeleton(Mesh& mesh, const Category_runs& runs, const NamedParameters& np,
+                              Refine_handover* handover) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Point = typename Mesh::Point;
@@ -75,13 +79,23 @@ Refine_report refine(Mesh& mesh, const Category_runs& runs,
       choose_parameter(get_parameter(np, internal_np::rule_set), Refinement_rule_set::quick);
   const double alpha = choose_parameter(get_parameter(np, internal_np::alpha), 0.3);
   const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
-  internal::Refine_worker<Mesh, Kernel> worker(mesh, runs, gt, targets, divider, minlength, rules, alpha);
-  auto visitor = internal::visitor_of(np);
-  internal::unwrap_visitor(visitor).started("refine");
+  Refine_worker<Mesh, Kernel> worker(mesh, runs, gt, targets, divider, minlength, rules, alpha);
+  worker.hand_over(handover);
+  auto visitor = visitor_of(np);
+  unwrap_visitor(visitor).started("refine");
   const Refine_report report = worker.run();
-  internal::unwrap_visitor(visitor).progress("refine", 1, 1);
-  internal::unwrap_visitor(visitor).finished("refine");
+  unwrap_visitor(visitor).progress("refine", 1, 1);
+  unwrap_visitor(visitor).finished("refine");
   return report;
+}
+
+} // namespace internal
+
+template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
+Refine_report refine(Mesh& mesh, const Category_runs& runs,
+                     const NamedParameters& np = parameters::default_values()) {
+  internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
+  return internal::refine_skeleton(mesh, runs, np, nullptr);
 }
 
 /// The paper's Snap Refine: refine(mesh, runs, np) with the transition-point

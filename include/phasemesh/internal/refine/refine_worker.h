@@ -109,6 +109,16 @@ struct Refine_report {
 
 namespace internal {
 
+/// What one Refine hands to the next on the same skeleton (auto_skeleton's
+/// refinement steps): for each element, in mesh order, the homogeneity that
+/// Refine_worker::element_h would measure with `threshold`, where it is
+/// known. Only under a floating-point kernel, where that measurement is the
+/// one the maps hold; under an exact kernel the measures stay empty.
+struct Refine_handover {
+  std::vector<std::optional<Measured_homogeneity>> measures;
+  double threshold = -1;
+};
+
 template <class Mesh, class GeomTraits>
 class Refine_worker {
   using FT = typename GeomTraits::FT;
@@ -137,6 +147,10 @@ public:
     if (targets.kind == Kind::badly_shaped_elements && !(targets.threshold >= 1 && std::isfinite(targets.threshold)))
       throw Invalid_parameter("the aspect-ratio threshold of the targets must be a finite number >= 1");
   }
+
+  /// Measures from the Refine before (see Refine_handover), taken where the
+  /// threshold is this one's; and where to leave this one's for the next.
+  void hand_over(Refine_handover* handover) { handover_ = handover; }
 
   Refine_report run() {
     load();
@@ -195,6 +209,8 @@ private:
       elements_.push_back(nodes);
     }
     homogeneity_.assign(elements_.size(), std::nullopt);
+    if (handover_ && handover_->threshold == targets_.threshold && handover_->measures.size() == elements_.size())
+      homogeneity_ = handover_->measures;
     for (std::size_t e : targets_.selected)
       if (e >= elements_.size())
         throw Invalid_parameter("selected element " + std::to_string(e) + " does not exist (the skeleton has " +
@@ -492,6 +508,7 @@ private:
     const auto& rules = rule_set_ == Refinement_rule_set::large ? large_rule_set() : quick_rule_set();
     std::vector<std::vector<std::size_t>> children;
     std::vector<std::optional<Measured_homogeneity>> child_h;
+    std::vector<std::optional<std::size_t>> unrefined; // the child is its parent element, corner for corner
     for (std::size_t e = 0; e < elements_.size(); ++e) {
       const auto& n = elements_[e];
       const std::size_t N = n.size();
@@ -570,6 +587,7 @@ private:
             break;
           }
         }
+        unrefined.push_back(ids == n ? std::optional<std::size_t>(e) : std::nullopt);
         children.push_back(ids);
         child_h.push_back(homogeneous_parent ? homogeneity_[e] : std::nullopt);
       }
@@ -593,10 +611,32 @@ private:
     auto h_map = homogeneity_map(result);
     auto c_map = category_map(result);
     std::size_t k = 0;
+    // Under a floating-point kernel an element left as it was keeps the
+    // measure of marking (the same corners in the same order give the same
+    // numbers), and every measured element goes to the next Refine.
+    constexpr bool floating = std::is_floating_point<Exact_value_type<FT>>::value;
+    if (handover_) {
+      handover_->measures.assign(floating ? result.number_of_faces() : 0, std::nullopt);
+      handover_->threshold = targets_.threshold;
+    }
     for (auto f : result.faces()) {
-      const Measured_homogeneity h = child_h[k] ? *child_h[k] : stored_h(element_points(f, result, result.points()));
+      const auto& same = unrefined[k];
+      const bool first_corner_kept =
+          same && result.target(result.halfedge(f)) == vertex[elements_[*same].front()];
+      Measured_homogeneity h;
+      if (child_h[k])
+        h = *child_h[k];
+      else if (floating && first_corner_kept && homogeneity_[*same] && homogeneity_[*same]->category >= 0)
+        h = *homogeneity_[*same];
+      else
+        h = stored_h(element_points(f, result, result.points()));
       put(h_map, f, h.homogeneity);
       put(c_map, f, h.category);
+      if (floating && handover_ && !child_h[k] && h.category >= 0) {
+        h.homogeneous = h.homogeneity == 1.0;
+        h.below = h.homogeneity < targets_.threshold;
+        handover_->measures[k] = h;
+      }
       ++k;
     }
     for (const auto& [key, m] : marks_) report.segments_marked += m.fractions.empty() ? 0 : 1;
@@ -617,6 +657,7 @@ private:
   std::vector<typename Mesh::Vertex_index> old_vertices_;
   std::vector<std::vector<std::size_t>> elements_;
   std::vector<std::optional<Measured_homogeneity>> homogeneity_;
+  Refine_handover* handover_ = nullptr;
   std::map<Key, Marks> marks_;
   std::set<Key> examined_; // heterogeneous segments already measured
   std::map<Key, std::pair<std::size_t, std::vector<std::size_t>>> edge_nodes_;
