@@ -3,7 +3,9 @@
 // Epick, Epeck and Simple_cartesian<double>.
 #include "test_support.h"
 
+#include <phasemesh/category_areas.h>
 #include <phasemesh/category_runs.h>
+#include <phasemesh/internal/element_points.h>
 #include <phasemesh/grid_skeleton.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
@@ -206,7 +208,7 @@ TEMPLATE_TEST_CASE("refinement targets", "[refine]", PHASEMESH_TEST_KERNELS) {
 // auto_skeleton's refinements hand their measures to the next one
 // (internal::Refine_handover, floating-point kernels only): the skeleton and
 // its maps must be what the same refinements give measuring everything
-// again, to the last bit.
+// again, to the last bit, and the maps the elements' own measures.
 TEMPLATE_TEST_CASE("refinements that hand their measures over give the same skeleton", "[refine]",
                    PHASEMESH_TEST_KERNELS) {
   using Mesh = phasemesh::Skeleton<TestType>;
@@ -242,6 +244,16 @@ TEMPLATE_TEST_CASE("refinements that hand their measures over give the same skel
     ++fb;
   }
   CHECK(same == a.number_of_faces());
+  // The maps are the elements' own measures (Refine keeps those of the
+  // chosen children's trial and of the elements it leaves as they were).
+  const TestType gt;
+  std::size_t own = 0;
+  for (auto f : b.faces()) {
+    const auto e = phasemesh::internal::element_points(f, b, b.points());
+    const auto m = phasemesh::internal::measured_homogeneity(e.point.data(), e.size, runs, gt);
+    own += get(hb, f) == m.homogeneity && get(cb, f) == m.category ? 1 : 0;
+  }
+  CHECK(own == b.number_of_faces());
 }
 
 TEMPLATE_TEST_CASE("snap_refine is refine with transition points, and refine is deterministic",

@@ -483,11 +483,15 @@ private:
     return true;
   }
 
+  // The candidate's energy (nothing if a child is illegal); `measures`, if
+  // given, receives each child's measure (none for a homogeneous parent's).
   std::optional<double> candidate_energy(const Rule_candidate& c, const std::vector<std::size_t>& corner,
                                          const std::vector<std::vector<std::size_t>>& edge,
-                                         const Point& centre, bool homogeneous_parent) const {
+                                         const Point& centre, bool homogeneous_parent,
+                                         std::vector<Measured_homogeneity>* measures = nullptr) const {
     const std::vector<Point> interior = interior_points(c, corner, edge, centre);
     double area_sum = 0, weighted = 0, shape_sum = 0;
+    if (measures) measures->clear();
     for (const auto& child : c.children) {
       std::vector<Point> p;
       for (const Rule_label& l : child) p.push_back(label_point(l, corner, edge, centre, interior));
@@ -496,7 +500,12 @@ private:
       for (std::size_t k = 0; k < p.size(); ++k) e.point[k] = p[k];
       e.size = p.size();
       const double a = CGAL::to_double(element_area(e, gt_));
-      const double h = homogeneous_parent ? 1.0 : measured_homogeneity(p.data(), p.size(), runs_, gt_).homogeneity;
+      double h = 1.0;
+      if (!homogeneous_parent) {
+        const Measured_homogeneity m = measured_homogeneity(p.data(), p.size(), runs_, gt_);
+        h = m.homogeneity;
+        if (measures) measures->push_back(m);
+      }
       area_sum += a;
       weighted += a * h;
       shape_sum += shape_energy(p.data(), p.size(), gt_);
@@ -505,10 +514,14 @@ private:
   }
 
   void build(Refine_report& report) {
+    constexpr bool floating = std::is_floating_point<Exact_value_type<FT>>::value;
     const auto& rules = rule_set_ == Refinement_rule_set::large ? large_rule_set() : quick_rule_set();
     std::vector<std::vector<std::size_t>> children;
     std::vector<std::optional<Measured_homogeneity>> child_h;
-    std::vector<std::optional<std::size_t>> unrefined; // the child is its parent element, corner for corner
+    // measured[k]: child k's measure where it was taken (the chosen
+    // candidate's trial, or marking for an element left as it was), for
+    // corners in the order of children[k].
+    std::vector<std::optional<Measured_homogeneity>> measured;
     for (std::size_t e = 0; e < elements_.size(); ++e) {
       const auto& n = elements_[e];
       const std::size_t N = n.size();
@@ -545,16 +558,19 @@ private:
       const std::vector<Rule_candidate>& candidates =
           rule->second.selection == Rule_selection::best_split ? split : rule->second.candidates;
       std::size_t chosen = 0;
+      std::vector<Measured_homogeneity> chosen_measures; // of its children, if it was measured
       if (rule->second.selection != Rule_selection::fixed) {
         // OOF2's theBetter: the first candidate lower by more than 1e-10 than
         // every legal one before it.
         double best_energy = 100000;
         std::optional<std::size_t> choice;
+        std::vector<Measured_homogeneity> trial;
         for (std::size_t c = 0; c < candidates.size(); ++c) {
-          const auto energy = candidate_energy(candidates[c], corner, edge, centre, homogeneous_parent);
+          const auto energy = candidate_energy(candidates[c], corner, edge, centre, homogeneous_parent, &trial);
           if (energy && *energy < best_energy - 1e-10) {
             best_energy = *energy;
             choice = c;
+            chosen_measures.swap(trial);
           }
         }
         if (!choice) throw Unrefinable{e};
@@ -569,6 +585,7 @@ private:
       std::vector<Point> interior = interior_points(candidate, corner, edge, centre);
       std::vector<std::optional<std::size_t>> interior_ids(interior.size());
       std::optional<std::size_t> centre_id;
+      const std::size_t first_child = children.size();
       for (const auto& child : candidate.children) {
         std::vector<std::size_t> ids;
         for (const Rule_label& l : child) {
@@ -587,7 +604,13 @@ private:
             break;
           }
         }
-        unrefined.push_back(ids == n ? std::optional<std::size_t>(e) : std::nullopt);
+        const std::size_t at = children.size() - first_child;
+        if (at < chosen_measures.size() && chosen_measures.size() == candidate.children.size())
+          measured.push_back(chosen_measures[at]);
+        else if (floating && ids == n && homogeneity_[e] && homogeneity_[e]->category >= 0)
+          measured.push_back(homogeneity_[e]); // the same function as stored_h under doubles
+        else
+          measured.push_back(std::nullopt);
         children.push_back(ids);
         child_h.push_back(homogeneous_parent ? homogeneity_[e] : std::nullopt);
       }
@@ -610,24 +633,21 @@ private:
     // A homogeneous parent passes H = 1 and its category to its children.
     auto h_map = homogeneity_map(result);
     auto c_map = category_map(result);
-    std::size_t k = 0;
-    // Under a floating-point kernel an element left as it was keeps the
-    // measure of marking (the same corners in the same order give the same
-    // numbers), and every measured element goes to the next Refine.
-    constexpr bool floating = std::is_floating_point<Exact_value_type<FT>>::value;
+    // An element keeps the measure taken of it above if its corners start
+    // where children[k] does (the same corners in the same order give the
+    // same numbers); under a floating-point kernel every measure goes to the
+    // next Refine.
     if (handover_) {
       handover_->measures.assign(floating ? result.number_of_faces() : 0, std::nullopt);
       handover_->threshold = targets_.threshold;
     }
+    std::size_t k = 0;
     for (auto f : result.faces()) {
-      const auto& same = unrefined[k];
-      const bool first_corner_kept =
-          same && result.target(result.halfedge(f)) == vertex[elements_[*same].front()];
       Measured_homogeneity h;
       if (child_h[k])
         h = *child_h[k];
-      else if (floating && first_corner_kept && homogeneity_[*same] && homogeneity_[*same]->category >= 0)
-        h = *homogeneity_[*same];
+      else if (measured[k] && result.target(result.halfedge(f)) == vertex[children[k].front()])
+        h = *measured[k];
       else
         h = stored_h(element_points(f, result, result.points()));
       put(h_map, f, h.homogeneity);
