@@ -37,6 +37,21 @@ CGAL::Lazy_exact_nt<ET> flattened(const CGAL::Lazy_exact_nt<ET>& x) {
   return CGAL::Lazy_exact_nt<ET>(x.exact());
 }
 
+/// The exact point behind a point: p.exact() for a lazy kernel's points
+/// (computed once per point), p itself otherwise.
+template <class T, class = void>
+struct Has_exact : std::false_type {};
+template <class T>
+struct Has_exact<T, std::void_t<decltype(std::declval<const T&>().exact())>> : std::true_type {};
+
+template <class Point>
+const auto& exact_point(const Point& p) {
+  if constexpr (Has_exact<Point>::value)
+    return p.exact();
+  else
+    return p;
+}
+
 template <class NT>
 using Exact_value_type = std::decay_t<decltype(exact_value(std::declval<NT>()))>;
 

@@ -104,15 +104,24 @@ public:
   Point neighbour_average(Vertex v) const {
     // Summed on the exact values (phasemesh/internal/exact_number.h): with a
     // lazy kernel the average becomes one leaf, not a chain of lazy sums.
+    // The coordinates are read from each point's exact value, which a lazy
+    // point computes once: x() would make a new lazy number to evaluate at
+    // every read.
     using ET = Exact_value_type<FT>;
     ET x(0), y(0);
     const std::vector<Vertex> around = neighbours(v);
     for (Vertex n : around) {
-      x += exact_value(mesh_.point(n).x());
-      y += exact_value(mesh_.point(n).y());
+      const auto& e = exact_point(mesh_.point(n));
+      x += e.x();
+      y += e.y();
     }
     const ET count(double(around.size()));
-    return clamp(v, gt_.construct_point_2_object()(FT(ET(x / count)), FT(ET(y / count))));
+    // clamp(v, average), without making lazy coordinates of the average to
+    // flatten again: a leaf from each exact value.
+    const Mobility m = get(mobility_, v);
+    const Point& here = mesh_.point(v);
+    return gt_.construct_point_2_object()(can_move_x(m) ? FT(ET(x / count)) : here.x(),
+                                          can_move_y(m) ? FT(ET(y / count)) : here.y());
   }
 
   std::vector<Vertex> neighbours(Vertex v) const {
