@@ -272,32 +272,22 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
 
   const Refinement_targets targets = Refinement_targets::heterogeneous_elements(threshold);
   internal::Refine_handover handover; // each refinement's measures, for the next
-  for (std::size_t k = 0; k < grid.refinements; ++k) {
+  auto refinement = [&](Refinement_divider divider, double minlength, const char* name) {
     internal::refine_skeleton(work, runs,
                               pnp::refinement_targets(targets)
-                                  .divider(Refinement_divider::bisection)
-                                  .minlength(steps.bisection_minlength)
+                                  .divider(divider)
+                                  .minlength(minlength)
                                   .rule_set(steps.rule_set)
                                   .alpha(steps.refine_alpha)
                                   .geom_traits(gt)
                                   .visitor(modifier_visitor),
                               &handover);
     measures_stored = true;
-    finish("refine");
-  }
-  if (steps.snap_refine) {
-    internal::refine_skeleton(work, runs,
-                              pnp::refinement_targets(targets)
-                                  .divider(Refinement_divider::transition_points)
-                                  .minlength(steps.snap_minlength)
-                                  .rule_set(steps.rule_set)
-                                  .alpha(steps.refine_alpha)
-                                  .geom_traits(gt)
-                                  .visitor(modifier_visitor),
-                              &handover);
-    measures_stored = true;
-    finish("snap refine");
-  }
+    finish(name);
+  };
+  for (std::size_t k = 0; k < grid.refinements; ++k)
+    refinement(Refinement_divider::bisection, steps.bisection_minlength, "refine");
+  if (steps.snap_refine) refinement(Refinement_divider::transition_points, steps.snap_minlength, "snap refine");
   if (steps.rationalize) {
     // `work` is built aside, so the steps need no strong guarantee of their own.
     internal::rationalize_elements(work, runs,
