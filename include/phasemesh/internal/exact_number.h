@@ -1,8 +1,8 @@
-// phasemesh/internal/exact_number.h -- the exact value behind a number:
-// x.exact() for CGAL's lazy numbers, x itself otherwise. Sums of many lazy
-// numbers are formed on these values, because a long chain of lazy additions
-// recurses as deep as the chain is long when it is finally evaluated. Not
-// documented API.
+// phasemesh/internal/exact_number.h -- the exact value behind a number (or a
+// point): x.exact() for CGAL's lazy numbers and points, x itself otherwise.
+// Sums of many lazy numbers are formed on these values, because a long chain
+// of lazy additions recurses as deep as the chain is long when it is finally
+// evaluated. Not documented API.
 #ifndef PHASEMESH_INTERNAL_EXACT_NUMBER_H
 #define PHASEMESH_INTERNAL_EXACT_NUMBER_H
 
@@ -37,13 +37,14 @@ CGAL::Lazy_exact_nt<ET> flattened(const CGAL::Lazy_exact_nt<ET>& x) {
   return CGAL::Lazy_exact_nt<ET>(x.exact());
 }
 
-/// The exact point behind a point: p.exact() for a lazy kernel's points
-/// (computed once per point), p itself otherwise.
+/// Whether T has an exact() member (CGAL's lazy numbers and lazy kernel objects).
 template <class T, class = void>
 struct Has_exact : std::false_type {};
 template <class T>
 struct Has_exact<T, std::void_t<decltype(std::declval<const T&>().exact())>> : std::true_type {};
 
+/// The exact point behind a point: p.exact() for a lazy kernel's points
+/// (computed once per point), p itself otherwise.
 template <class Point>
 const auto& exact_point(const Point& p) {
   if constexpr (Has_exact<Point>::value)
