@@ -604,9 +604,8 @@ private:
             break;
           }
         }
-        const std::size_t at = children.size() - first_child;
-        if (at < chosen_measures.size() && chosen_measures.size() == candidate.children.size())
-          measured.push_back(chosen_measures[at]);
+        if (chosen_measures.size() == candidate.children.size())
+          measured.push_back(chosen_measures[children.size() - first_child]);
         else if (floating && ids == n && homogeneity_[e] && homogeneity_[e]->category >= 0)
           measured.push_back(homogeneity_[e]); // the same function as stored_h under doubles
         else
