@@ -444,6 +444,112 @@ TEMPLATE_TEST_CASE("shape and effective energies follow OOF2", "[energy]", PHASE
 
 namespace {
 
+// Epeck points with the histories a skeleton gives them: leaves from doubles
+// and from exact thirds and sevenths, midpoints (lazy expressions whose
+// intervals are not points), and coordinates that equal another point's
+// exactly while their intervals differ. The same seed gives the same points.
+std::vector<Epeck::Point_2> lazy_points(unsigned seed) {
+  using FT = Epeck::FT;
+  using Point = Epeck::Point_2;
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> small(1, 20);
+  std::vector<Point> p;
+  for (int k = 0; k < 12; ++k) {
+    p.emplace_back(FT(small(rng)) / FT(3), FT(small(rng)) / FT(7));
+    p.emplace_back(0.25 * small(rng), 0.1 * small(rng));
+  }
+  for (int k = 0; k < 24; ++k) {
+    const Point a = p[std::size_t(small(rng)) % p.size()];
+    const Point b = p[std::size_t(small(rng)) % p.size()];
+    p.emplace_back((a.x() + b.x()) / FT(2), (a.y() + b.y()) / FT(2));
+    // x equals b.x() exactly (a third of it plus two thirds), as another expression
+    p.emplace_back(FT(1) / FT(3) * b.x() + FT(2) / FT(3) * b.x(), a.y());
+  }
+  return p;
+}
+
+// The elements of lazy_points(seed): axis-parallel rectangles and right
+// triangles (equal corner qualities whose intervals overlap) and general
+// convex quadrilaterals and triangles, all counter-clockwise.
+std::vector<std::vector<std::size_t>> lazy_elements(std::size_t points) {
+  std::vector<std::vector<std::size_t>> e;
+  for (std::size_t a = 0; a + 3 < points; a += 3) e.push_back({a, a + 1, a + 2});
+  for (std::size_t a = 0; a + 4 < points; a += 4) e.push_back({a, a + 1, a + 2, a + 3});
+  return e;
+}
+
+} // namespace
+
+TEST_CASE("under Epeck, doubles read from the interval approximations are CGAL::to_double's", "[energy][epeck]") {
+  using FT = Epeck::FT;
+  using Point = Epeck::Point_2;
+  const Epeck gt;
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    // The same points twice: copy a is read through phasemesh's interval
+    // paths, copy b through CGAL's lazy expressions, in the same order, so
+    // that both see the same exact evaluations (which narrow the intervals).
+    const std::vector<Point> a0 = lazy_points(seed), b0 = lazy_points(seed);
+    // rectangles and right triangles built from the points' coordinates
+    std::vector<Point> a, b;
+    for (const auto* src : {&a0, &b0}) {
+      auto& out = src == &a0 ? a : b;
+      for (std::size_t k = 0; k + 1 < src->size(); k += 2) {
+        const Point& p = (*src)[k];
+        const Point& q = (*src)[k + 1];
+        const FT x0 = (CGAL::min)(p.x(), q.x()), x1 = (CGAL::max)(p.x(), q.x()) + FT(1) / FT(3);
+        const FT y0 = (CGAL::min)(p.y(), q.y()), y1 = (CGAL::max)(p.y(), q.y()) + FT(1) / FT(7);
+        out.insert(out.end(), {Point(x0, y0), Point(x1, y0), Point(x1, y1), Point(x0, y1)}); // a rectangle
+        out.insert(out.end(), {Point(x0, y0), Point(x1, y0 + FT(1) / FT(9)), Point(x1, y1), Point(x0 + FT(1) / FT(11), y1)});
+      }
+    }
+    std::size_t exact_ties = 0, compared = 0;
+    for (std::size_t r = 0; r + 3 < a.size(); r += 4) {
+      // rectangle r..r+3, its lower-right triangle, and the general quads
+      const Point* pa = &a[r];
+      const Point* pb = &b[r];
+      CHECK(phasemesh::shape_energy(pa, 4, gt) == phasemesh::internal::traits_shape_energy(pb, 4, gt));
+      CHECK(phasemesh::shape_energy(pa, 3, gt) == phasemesh::internal::traits_shape_energy(pb, 3, gt));
+      for (std::size_t k = 0; k < 4; ++k) {
+        const Point &p = pa[k], &q = pa[(k + 1) % 4];
+        const Point &u = pb[k], &v = pb[(k + 1) % 4];
+        const CGAL::Interval_nt<false> dx = CGAL::approx(u.x() - v.x()); // no exact evaluation
+        if (dx.inf() < 0 && dx.sup() > 0) ++exact_ties;
+        CHECK(phasemesh::internal::difference_to_double<Epeck, 0>(p, q) == CGAL::to_double(u.x() - v.x()));
+        CHECK(phasemesh::internal::difference_to_double<Epeck, 1>(p, q) == CGAL::to_double(u.y() - v.y()));
+        CHECK(phasemesh::internal::squared_distance_to_double(p, q, gt) ==
+              CGAL::to_double(gt.compute_squared_distance_2_object()(u, v)));
+        CHECK(phasemesh::internal::x_to_double<Epeck>(p) == CGAL::to_double(u.x()));
+        CHECK(phasemesh::internal::y_to_double<Epeck>(p) == CGAL::to_double(u.y()));
+        const auto c = phasemesh::internal::corner_coordinates<double>(p, gt);
+        CHECK(c.first == CGAL::to_double(u.x()));
+        CHECK(c.second == CGAL::to_double(u.y()));
+        const auto e = phasemesh::internal::corner_coordinates<Epeck::Exact_kernel::FT>(p, gt);
+        CHECK(e.first == CGAL::exact(u.x()));
+        CHECK(e.second == CGAL::exact(u.y()));
+        ++compared;
+      }
+    }
+    for (const auto& n : lazy_elements(a0.size())) {
+      std::vector<Point> pa, pb;
+      for (std::size_t k : n) pa.push_back(a0[k]), pb.push_back(b0[k]);
+      // (the same predicates on both copies, which may evaluate them exactly)
+      const bool left = CGAL::orientation(pa[0], pa[1], pa[2]) == CGAL::LEFT_TURN;
+      CHECK(left == (CGAL::orientation(pb[0], pb[1], pb[2]) == CGAL::LEFT_TURN));
+      if (!left) continue;
+      const bool illegal = phasemesh::is_illegal_polygon(pa.data(), n.size(), gt);
+      CHECK(illegal == phasemesh::is_illegal_polygon(pb.data(), n.size(), gt));
+      if (illegal) continue;
+      CHECK(phasemesh::shape_energy(pa.data(), n.size(), gt) ==
+            phasemesh::internal::traits_shape_energy(pb.data(), n.size(), gt));
+    }
+    // the exact fallback was exercised: equal coordinates whose intervals are not one point
+    CHECK(compared > 0);
+    CHECK(exact_ties > 0);
+  }
+}
+
+namespace {
+
 Label_image image_of(std::size_t nx, std::size_t ny, std::vector<Label_image::Category> bottom_up) {
   return Label_image(nx, ny, std::move(bottom_up));
 }

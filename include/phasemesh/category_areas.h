@@ -23,6 +23,7 @@
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/internal/exact_number.h>
+#include <phasemesh/internal/lazy_double.h>
 #include <phasemesh/internal/pixel_geometry.h>
 #include <phasemesh/legality.h>
 #include <phasemesh/internal/mesh_geometry.h>
@@ -57,22 +58,45 @@ struct Category_areas {
 
 namespace internal {
 
-/// Category areas in pixel units, in the exact number type NT.
-/// `value` converts a coordinate (GeomTraits::FT) to NT.
+/// The coordinates of corner p as NT: doubles (CGAL::to_double of each
+/// coordinate) or the exact value type of the coordinates. Under a lazy
+/// kernel they come from p's approximation or its exact point, without
+/// making the lazy numbers p.x() and p.y() (internal/lazy_double.h).
+template <class NT, class Point, class GeomTraits>
+std::pair<NT, NT> corner_coordinates(const Point& p, const GeomTraits& gt) {
+  if constexpr (Is_lazy_kernel<GeomTraits>::value) {
+    if constexpr (std::is_same<NT, double>::value) {
+      return {x_to_double<GeomTraits>(p), y_to_double<GeomTraits>(p)};
+    } else {
+      const auto& e = exact_point(p);
+      return {NT(e.x()), NT(e.y())};
+    }
+  } else {
+    const auto x = gt.compute_x_2_object()(p);
+    const auto y = gt.compute_y_2_object()(p);
+    if constexpr (std::is_same<NT, double>::value)
+      return {CGAL::to_double(x), CGAL::to_double(y)};
+    else
+      return {NT(exact_value(x)), NT(exact_value(y))};
+  }
+}
+
+/// Category areas in pixel units, in NT: double (a filter, from the
+/// coordinates' doubles) or the exact value type of the coordinates.
 /// Returns true if the element's bounding box lies in pixels of one category
 /// (then `sums` has that one category).
-template <class NT, class Point, class GeomTraits, class Value>
+template <class NT, class Point, class GeomTraits>
 bool pixel_category_areas(const Point* corners, std::size_t n, const Category_runs& runs,
-                          const GeomTraits& gt, Category_sums<NT>& sums, Value value) {
-  auto x = gt.compute_x_2_object();
-  auto y = gt.compute_y_2_object();
+                          const GeomTraits& gt, Category_sums<NT>& sums) {
   const Domain& d = runs.domain();
   const NT dx = NT(d.width) / NT(double(d.pixels_x));
   const NT dy = NT(d.height) / NT(double(d.pixels_y));
   Pixel_polygon<NT> polygon;
   polygon.n = n;
-  for (std::size_t k = 0; k < n; ++k)
-    polygon.p[k] = {value(x(corners[k])) / dx, value(y(corners[k])) / dy};
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto [x, y] = corner_coordinates<NT>(corners[k], gt);
+    polygon.p[k] = {x / dx, y / dy};
+  }
   polygon.bound();
   polygon.i0 = floor_to_long(polygon.umin);
   polygon.j0 = floor_to_long(polygon.vmin);
@@ -86,14 +110,6 @@ bool pixel_category_areas(const Point* corners, std::size_t n, const Category_ru
   polygon.slopes();
   Category_area_worker<NT>(polygon, runs, sums).run();
   return false;
-}
-
-/// Category areas in pixel units, in NT, the exact value type of the
-/// coordinates.
-template <class NT, class Point, class GeomTraits>
-void pixel_category_areas(const Point* corners, std::size_t n, const Category_runs& runs,
-                          const GeomTraits& gt, Category_sums<NT>& sums) {
-  pixel_category_areas<NT>(corners, n, runs, gt, sums, [](const auto& c) { return NT(exact_value(c)); });
 }
 
 /// The size of a pixel, in NT.
@@ -160,8 +176,7 @@ Measured_homogeneity measured_homogeneity(const Point* corners, std::size_t n, c
   Measured_homogeneity m;
   if constexpr (!std::is_floating_point<NT>::value) {
     Category_sums<double> sums;
-    const bool uniform = pixel_category_areas<double>(corners, n, runs, gt, sums,
-                                                      [](const auto& c) { return CGAL::to_double(c); });
+    const bool uniform = pixel_category_areas<double>(corners, n, runs, gt, sums);
     const Dominant_area<double> filtered(sums, pixel_area_of<double>(d));
     const double margin = 1e-9 * filtered.total;
     m.category = filtered.category;

@@ -24,6 +24,7 @@
 #include <phasemesh/exceptions.h>
 #include <phasemesh/homogeneity.h>
 #include <phasemesh/legality.h>
+#include <phasemesh/internal/lazy_double.h>
 
 #include <CGAL/number_utils.h>
 
@@ -39,10 +40,86 @@ namespace phasemesh {
 /// energy while a degenerate corner stays near the worst value.
 constexpr double quad_opposite_corner_weight = 1.0e-5;
 
-/// The shape energy of the element with corners p[0..n) (n = 3 or 4,
-/// counter-clockwise), through the traits' constructions.
+namespace internal {
+
+/// The shape energy below for a lazy kernel K, without its lazy expression:
+/// each quantity on the interval approximations of the corners, in the
+/// order the lazy expression would evaluate them, and where CGAL would
+/// evaluate a quantity (or a comparison) exactly, that quantity from the
+/// exact corners. The double is the lazy expression's, to the bit (see
+/// internal/lazy_double.h).
+template <class K, class Point>
+double lazy_shape_energy(const Point* p, std::size_t n) {
+  using ET = Lazy_exact_type<K>;
+  const typename K::Approximate_kernel ak;
+  const typename K::Exact_kernel ek;
+  auto area = ak.compute_area_2_object();
+  auto squared_distance = ak.compute_squared_distance_2_object();
+  auto exact_area = ek.compute_area_2_object();
+  auto exact_squared_distance = ek.compute_squared_distance_2_object();
+  if (n == 3) {
+    Interval a, l;
+    {
+      CGAL::Protect_FPU_rounding<true> upward;
+      const auto &p0 = CGAL::approx(p[0]), &p1 = CGAL::approx(p[1]), &p2 = CGAL::approx(p[2]);
+      a = area(p0, p1, p2);
+      l = squared_distance(p0, p1) + squared_distance(p1, p2) + squared_distance(p2, p0);
+    }
+    // The exact corners only where CGAL would evaluate exactly: that also
+    // narrows their approximations, which later intervals see.
+    const std::optional<double> da = lazy_to_double<ET>(a);
+    const double a_d = da ? *da : exact_to_double(exact_area(exact_point(p[0]), exact_point(p[1]), exact_point(p[2])));
+    const std::optional<double> dl = lazy_to_double<ET>(l);
+    const double l_d =
+        dl ? *dl
+           : exact_to_double(exact_squared_distance(exact_point(p[0]), exact_point(p[1])) +
+                             exact_squared_distance(exact_point(p[1]), exact_point(p[2])) +
+                             exact_squared_distance(exact_point(p[2]), exact_point(p[0])));
+    return 1.0 - 4.0 * std::sqrt(3.0) * a_d / l_d;
+  }
+  Interval q[4];
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const auto& prev = CGAL::approx(p[(k + 3) % 4]);
+      const auto& c = CGAL::approx(p[k]);
+      const auto& next = CGAL::approx(p[(k + 1) % 4]);
+      q[k] = Interval(4) * area(prev, c, next) / (squared_distance(prev, c) + squared_distance(c, next));
+    }
+  }
+  std::optional<ET> exact_q[4];
+  auto exact = [&](std::size_t k) -> const ET& {
+    if (!exact_q[k]) {
+      const auto& prev = exact_point(p[(k + 3) % 4]);
+      const auto& c = exact_point(p[k]);
+      const auto& next = exact_point(p[(k + 1) % 4]);
+      exact_q[k] = ET(4) * exact_area(prev, c, next) /
+                   (exact_squared_distance(prev, c) + exact_squared_distance(c, next));
+    }
+    return *exact_q[k];
+  };
+  std::size_t m = 0;
+  for (std::size_t k = 1; k < 4; ++k) {
+    const CGAL::Uncertain<bool> smaller = q[k] < q[m];
+    if (CGAL::is_certain(smaller) ? CGAL::get_certain(smaller) : exact(k) < exact(m)) m = k;
+  }
+  // Once evaluated exactly, a lazy number's approximation is the interval
+  // around its exact value.
+  auto to_double = [&](std::size_t k) {
+    if (exact_q[k]) return exact_to_double(*exact_q[k]);
+    const std::optional<double> d = lazy_to_double<ET>(q[k]);
+    return d ? *d : exact_to_double(exact(k));
+  };
+  const double qm = to_double(m);
+  const double qo = to_double((m + 2) % 4);
+  const double w = quad_opposite_corner_weight;
+  return 1.0 - ((1.0 - w) * qm + w * qo);
+}
+
+/// The shape energy through the traits' constructions (shape_energy for
+/// every kernel but a lazy one).
 template <class Point, class GeomTraits>
-double shape_energy(const Point* p, std::size_t n, const GeomTraits& gt) {
+double traits_shape_energy(const Point* p, std::size_t n, const GeomTraits& gt) {
   using FT = typename GeomTraits::FT;
   auto area = gt.compute_area_2_object();
   auto squared_distance = gt.compute_squared_distance_2_object();
@@ -52,7 +129,6 @@ double shape_energy(const Point* p, std::size_t n, const GeomTraits& gt) {
                  squared_distance(p[2], p[0]);
     return 1.0 - 4.0 * std::sqrt(3.0) * CGAL::to_double(a) / CGAL::to_double(l);
   }
-  PHASEMESH_precondition(n == 4);
   FT q[4];
   for (std::size_t k = 0; k < 4; ++k) {
     const Point& prev = p[(k + 3) % 4];
@@ -65,6 +141,21 @@ double shape_energy(const Point* p, std::size_t n, const GeomTraits& gt) {
     if (q[k] < q[m]) m = k;
   const double w = quad_opposite_corner_weight;
   return 1.0 - ((1.0 - w) * CGAL::to_double(q[m]) + w * CGAL::to_double(q[(m + 2) % 4]));
+}
+
+} // namespace internal
+
+/// The shape energy of the element with corners p[0..n) (n = 3 or 4,
+/// counter-clockwise), through the traits' constructions. Under a lazy
+/// kernel (CGAL::Epeck) the same double is computed without building the
+/// lazy expression (internal::lazy_shape_energy).
+template <class Point, class GeomTraits>
+double shape_energy(const Point* p, std::size_t n, const GeomTraits& gt) {
+  PHASEMESH_precondition(n == 3 || n == 4);
+  if constexpr (internal::Is_lazy_kernel<GeomTraits>::value)
+    return internal::lazy_shape_energy<GeomTraits>(p, n);
+  else
+    return internal::traits_shape_energy(p, n, gt);
 }
 
 /// What an energy sees of one element: its corners, the traits, and its

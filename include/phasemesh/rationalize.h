@@ -43,6 +43,7 @@
 #define PHASEMESH_RATIONALIZE_H
 
 #include <phasemesh/internal/rollback.h>
+#include <phasemesh/internal/lazy_double.h>
 #include <phasemesh/internal/local_change.h>
 #include <phasemesh/split_quads.h>
 
@@ -95,8 +96,8 @@ public:
   std::vector<Vertex> corners(Face f) const { return face_vertices(mesh_, f); }
 
   double angle_deg(const Point& prev, const Point& c, const Point& next) const {
-    const double ux = CGAL::to_double(prev.x() - c.x()), uy = CGAL::to_double(prev.y() - c.y());
-    const double vx = CGAL::to_double(next.x() - c.x()), vy = CGAL::to_double(next.y() - c.y());
+    const double ux = difference_to_double<Kernel, 0>(prev, c), uy = difference_to_double<Kernel, 1>(prev, c);
+    const double vx = difference_to_double<Kernel, 0>(next, c), vy = difference_to_double<Kernel, 1>(next, c);
     const double cosine = (ux * vx + uy * vy) / std::sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
     return std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
   }
@@ -128,7 +129,7 @@ public:
     if (n.size() != 4) return out;
     std::vector<std::pair<double, std::size_t>> L;
     for (std::size_t k = 0; k < 4; ++k)
-      L.push_back({std::sqrt(CGAL::to_double(Kernel().compute_squared_distance_2_object()(mesh_.point(n[k]), mesh_.point(n[(k + 1) % 4])))), k});
+      L.push_back({std::sqrt(squared_distance_to_double(mesh_.point(n[k]), mesh_.point(n[(k + 1) % 4]), Kernel())), k});
     std::sort(L.begin(), L.end());
     const std::size_t s0 = L[0].second, s1 = L[1].second;
     auto ends = [&](std::size_t k) { return std::make_pair(n[k], n[(k + 1) % 4]); };

@@ -424,9 +424,20 @@ private:
         const Point pv = points_[found->second.to];
         for (const FT& f : found->second.fractions) {
           // A coordinate the two ends share (a side of the domain) is copied.
-          const FT x = pu.x() == pv.x() ? pu.x() : FT((FT(1) - f) * pu.x() + f * pv.x());
-          const FT y = pu.y() == pv.y() ? pu.y() : FT((FT(1) - f) * pu.y() + f * pv.y());
-          nodes.push_back(new_node(gt_.construct_point_2_object()(x, y)));
+          if constexpr (Has_exact<FT>::value) {
+            // The exact values new_node() would flatten the lazy ones to.
+            const auto &eu = exact_point(pu), &ev = exact_point(pv);
+            const auto& ef = exact_value(f);
+            using ET = Exact_value_type<FT>;
+            const ET x = eu.x() == ev.x() ? eu.x() : ET((1 - ef) * eu.x() + ef * ev.x());
+            const ET y = eu.y() == ev.y() ? eu.y() : ET((1 - ef) * eu.y() + ef * ev.y());
+            points_.push_back(gt_.construct_point_2_object()(FT(x), FT(y)));
+            nodes.push_back(points_.size() - 1);
+          } else {
+            const FT x = pu.x() == pv.x() ? pu.x() : FT((FT(1) - f) * pu.x() + f * pv.x());
+            const FT y = pu.y() == pv.y() ? pu.y() : FT((FT(1) - f) * pu.y() + f * pv.y());
+            nodes.push_back(new_node(gt_.construct_point_2_object()(x, y)));
+          }
         }
       }
       made = edge_nodes_.emplace(key, std::make_pair(found == marks_.end() ? a : found->second.from, nodes)).first;
