@@ -116,12 +116,16 @@ public:
       y += e.y();
     }
     const ET count(double(around.size()));
-    // clamp(v, average), without making lazy coordinates of the average to
-    // flatten again: a leaf from each exact value.
+    return clamp_exact(v, ET(x / count), ET(y / count));
+  }
+
+  /// clamp(v, (x, y)) for the exact values x and y of the coordinates,
+  /// without making lazy coordinates to flatten again: a leaf from each.
+  template <class ET>
+  Point clamp_exact(Vertex v, const ET& x, const ET& y) const {
     const Mobility m = get(mobility_, v);
     const Point& here = mesh_.point(v);
-    return gt_.construct_point_2_object()(can_move_x(m) ? FT(ET(x / count)) : here.x(),
-                                          can_move_y(m) ? FT(ET(y / count)) : here.y());
+    return gt_.construct_point_2_object()(can_move_x(m) ? FT(x) : here.x(), can_move_y(m) ? FT(y) : here.y());
   }
 
   std::vector<Vertex> neighbours(Vertex v) const {
