@@ -9,9 +9,10 @@
 // interval approximations of the points, in the order the lazy kernel would,
 // and applies CGAL's own to_double rule: the point value of an exact interval,
 // the midpoint of an interval narrower than Lazy_exact_nt's relative precision
-// of to_double, and otherwise nothing, so that the caller falls back to the
-// lazy expression and CGAL evaluates it exactly. Either way the double is the
-// one CGAL::to_double of the lazy expression returns, to the bit.
+// of to_double. Where CGAL would instead evaluate the number exactly, the
+// quantity is computed from the exact points, as CGAL's exact evaluation
+// would compute it, and rounded as CGAL rounds it then. Either way the double
+// is the one CGAL::to_double of the lazy expression returns, to the bit.
 //
 // For kernels without lazy constructions `Is_lazy_kernel` is false and none of
 // this is used. Not documented API.
@@ -36,7 +37,7 @@ namespace internal {
 template <class K, class = void>
 struct Is_lazy_kernel : std::false_type {};
 
-template <class ET>
+template <class NT>
 struct Is_lazy_exact_nt : std::false_type {};
 template <class ET>
 struct Is_lazy_exact_nt<CGAL::Lazy_exact_nt<ET>> : std::true_type {};
@@ -63,30 +64,18 @@ std::optional<double> lazy_to_double(const Interval& i) {
 template <class K>
 using Lazy_exact_type = typename K::FT::ET;
 
-/// CGAL::to_double(p.x()) and CGAL::to_double(p.y()) of a lazy kernel's
-/// point, without making p.x() and p.y(); nothing where CGAL would evaluate
-/// them exactly.
-template <class K, class Point>
-std::optional<double> lazy_x_to_double(const Point& p) {
-  return lazy_to_double<Lazy_exact_type<K>>(CGAL::approx(p).x());
-}
-template <class K, class Point>
-std::optional<double> lazy_y_to_double(const Point& p) {
-  return lazy_to_double<Lazy_exact_type<K>>(CGAL::approx(p).y());
-}
-
-/// CGAL::to_double(p.x()) and (p.y()) for any kernel: through the intervals
-/// for a lazy kernel, through the coordinate itself otherwise.
+/// CGAL::to_double(p.x()) and (p.y()) for any kernel; for a lazy kernel
+/// without making p.x() and p.y() where the point's intervals decide.
 template <class K, class Point>
 double x_to_double(const Point& p) {
   if constexpr (Is_lazy_kernel<K>::value)
-    if (const auto d = lazy_x_to_double<K>(p)) return *d;
+    if (const auto d = lazy_to_double<Lazy_exact_type<K>>(CGAL::approx(p).x())) return *d;
   return CGAL::to_double(p.x());
 }
 template <class K, class Point>
 double y_to_double(const Point& p) {
   if constexpr (Is_lazy_kernel<K>::value)
-    if (const auto d = lazy_y_to_double<K>(p)) return *d;
+    if (const auto d = lazy_to_double<Lazy_exact_type<K>>(CGAL::approx(p).y())) return *d;
   return CGAL::to_double(p.y());
 }
 
