@@ -36,19 +36,13 @@ Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
     const double dx = p.delta * runs.domain().pixel_width(), dy = p.delta * runs.domain().pixel_height();
     return [&mover, &random, &mesh, dx, dy](auto v) {
       using Moves = typename std::decay_t<decltype(mover)>::Moves;
-      const auto& here = mesh.point(v);
-      if constexpr (internal::Has_exact<FT>::value) {
-        // The exact sums clamp() would flatten the lazy ones to.
-        using ET = internal::Exact_value_type<FT>;
-        const auto& e = internal::exact_point(here);
-        const ET x = e.x() + ET(dx * random.normal());
-        const ET y = e.y() + ET(dy * random.normal());
-        return std::vector<Moves>{{{v, mover.clamp_exact(v, x, y)}}};
-      } else {
-        const FT x = here.x() + FT(dx * random.normal());
-        const FT y = here.y() + FT(dy * random.normal());
-        return std::vector<Moves>{{{v, mover.clamp(v, mover.traits().construct_point_2_object()(x, y))}}};
-      }
+      // Summed on the exact values (the ones clamp() would flatten lazy
+      // sums to; the coordinates themselves otherwise).
+      using ET = internal::Exact_value_type<FT>;
+      const auto& e = internal::exact_point(mesh.point(v));
+      const ET x = e.x() + ET(dx * random.normal());
+      const ET y = e.y() + ET(dy * random.normal());
+      return std::vector<Moves>{{{v, mover.clamp_exact(v, x, y)}}};
     };
   });
 }

@@ -420,24 +420,19 @@ private:
     if (made == edge_nodes_.end()) {
       std::vector<std::size_t> nodes;
       if (found != marks_.end()) {
-        const Point pu = points_[found->second.from]; // copies: new_node() grows points_
+        const Point pu = points_[found->second.from]; // copies: points_ grows below
         const Point pv = points_[found->second.to];
         for (const FT& f : found->second.fractions) {
           // A coordinate the two ends share (a side of the domain) is copied.
-          if constexpr (Has_exact<FT>::value) {
-            // The exact values new_node() would flatten the lazy ones to.
-            const auto &eu = exact_point(pu), &ev = exact_point(pv);
-            const auto& ef = exact_value(f);
-            using ET = Exact_value_type<FT>;
-            const ET x = eu.x() == ev.x() ? eu.x() : ET((1 - ef) * eu.x() + ef * ev.x());
-            const ET y = eu.y() == ev.y() ? eu.y() : ET((1 - ef) * eu.y() + ef * ev.y());
-            points_.push_back(gt_.construct_point_2_object()(FT(x), FT(y)));
-            nodes.push_back(points_.size() - 1);
-          } else {
-            const FT x = pu.x() == pv.x() ? pu.x() : FT((FT(1) - f) * pu.x() + f * pv.x());
-            const FT y = pu.y() == pv.y() ? pu.y() : FT((FT(1) - f) * pu.y() + f * pv.y());
-            nodes.push_back(new_node(gt_.construct_point_2_object()(x, y)));
-          }
+          // Computed on the exact values (the ones new_node() would flatten
+          // lazy coordinates to; the coordinates themselves otherwise).
+          const auto &eu = exact_point(pu), &ev = exact_point(pv);
+          const auto& ef = exact_value(f);
+          using ET = Exact_value_type<FT>;
+          const ET x = eu.x() == ev.x() ? ET(eu.x()) : ET((ET(1) - ef) * eu.x() + ef * ev.x());
+          const ET y = eu.y() == ev.y() ? ET(eu.y()) : ET((ET(1) - ef) * eu.y() + ef * ev.y());
+          points_.push_back(gt_.construct_point_2_object()(FT(x), FT(y)));
+          nodes.push_back(points_.size() - 1);
         }
       }
       made = edge_nodes_.emplace(key, std::make_pair(found == marks_.end() ? a : found->second.from, nodes)).first;
