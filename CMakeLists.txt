@@ -29,6 +29,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(TIFF 4.5 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # phasemesh::phasemesh -- the algorithms (CGAL and Boost only).
 add_library(phasemesh INTERFACE)
@@ -45,7 +46,13 @@ add_library(phasemesh::io ALIAS phasemesh_io)
 set_target_properties(phasemesh_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(phasemesh_io INTERFACE phasemesh PNG::PNG TIFF::TIFF nlohmann_json::nlohmann_json)
 
-install(TARGETS phasemesh phasemesh_io EXPORT phasemeshTargets)
+# phasemesh::relax -- Relax (phasemesh/relax.h), whose linear solve adds Eigen 3.
+add_library(phasemesh_relax INTERFACE)
+add_library(phasemesh::relax ALIAS phasemesh_relax)
+set_target_properties(phasemesh_relax PROPERTIES EXPORT_NAME relax)
+target_link_libraries(phasemesh_relax INTERFACE phasemesh Eigen3::Eigen)
+
+install(TARGETS phasemesh phasemesh_io phasemesh_relax EXPORT phasemeshTargets)
 install(DIRECTORY include/phasemesh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT phasemeshTargets NAMESPACE phasemesh::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/phasemesh)

@@ -4,7 +4,7 @@ find_package(CLI11 2.1 REQUIRED)
 
 add_executable(phasemesh_tool phasemesh/main.cpp)
 set_target_properties(phasemesh_tool PROPERTIES OUTPUT_NAME phasemesh)
-target_link_libraries(phasemesh_tool PRIVATE phasemesh::io CLI11::CLI11)
+target_link_libraries(phasemesh_tool PRIVATE phasemesh::io phasemesh::relax CLI11::CLI11)
 
 add_executable(grid_skeleton_example grid_skeleton_example.cpp)
 target_link_libraries(grid_skeleton_example PRIVATE phasemesh::io)

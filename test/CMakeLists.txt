@@ -14,7 +14,7 @@ add_executable(phasemesh_tests
   test_topology.cpp
   test_auto.cpp
   test_reliability.cpp)
-target_link_libraries(phasemesh_tests PRIVATE phasemesh::io Catch2::Catch2WithMain)
+target_link_libraries(phasemesh_tests PRIVATE phasemesh::io phasemesh::relax Catch2::Catch2WithMain)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(phasemesh_tests PRIVATE -Wall -Wextra)
 endif()
@@ -45,7 +45,7 @@ foreach(header ${PHASEMESH_HEADERS})
   list(APPEND PHASEMESH_HEADER_CHECKS ${source})
 endforeach()
 add_library(phasemesh_header_checks OBJECT ${PHASEMESH_HEADER_CHECKS})
-target_link_libraries(phasemesh_header_checks PRIVATE phasemesh::io)
+target_link_libraries(phasemesh_header_checks PRIVATE phasemesh::io phasemesh::relax)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(phasemesh_header_checks PRIVATE -Wall -Wextra)
 endif()

@@ -97,6 +97,9 @@ if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['mean_shap
 printf 'P2\n10 10\n1\n' > "$work/one10.pgm"; for k in $(seq 100); do printf '0 '; done >> "$work/one10.pgm"
 out=$("$tool" fix-illegal --image "$work/one10.pgm" --skeleton "$ref/skeletons/illegal_skeleton.json" -o "$work/fixed.json")
 if [[ $out == *'"illegal":0'* ]]; then ok; else bad "fix-illegal: $out"; fi
+out=$("$tool" relax $L --skeleton "$ref/skeletons/modbase.json" --gamma 0.1 --iterations 2 -o "$work/rx.json")
+"$tool" relax $L --skeleton "$ref/skeletons/modbase.json" --gamma 0.1 --iterations 2 -o "$work/rx2.json" >/dev/null
+if [[ $out == *'"illegal":0'* ]] && cmp -s "$work/rx.json" "$work/rx2.json" && ! same_geometry "$work/rx.json" "$ref/skeletons/modbase.json"; then ok; else bad "relax: $out"; fi
 out=$("$tool" snap-nodes $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.9 -o "$work/sn.json")
 if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['homogeneity_index']>0.9, s" "$out"; then ok; else bad "snap-nodes: $out"; fi
 out=$("$tool" snap-anneal $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.9 --iterations 2 -o "$work/sa.json")
@@ -249,6 +252,9 @@ refuse "anneal: negative iterations" anneal $L --skeleton "$m" --iterations -2 -
 refuse "anneal: too many iterations" anneal $L --skeleton "$m" --iterations 1000000 -o "$o"
 refuse "smooth: node out of range" smooth $L --skeleton "$m" --targets "selected-nodes:$work/bad_selection.txt" -o "$o"
 refuse "fix-illegal: no criterion option" fix-illegal $L --skeleton "$m" --criterion unconditional -o "$o"
+refuse "relax: no criterion option" relax $L --skeleton "$m" --criterion unconditional -o "$o"
+refuse "relax: alpha above 1" relax $L --skeleton "$m" --alpha 1.5 -o "$o"
+refuse "relax: too many iterations" relax $L --skeleton "$m" --iterations 1000000 -o "$o"
 refuse "split-quads: unknown method" split-quads $L --skeleton "$m" --method guess -o "$o"
 refuse "swap-edges: unknown targets" swap-edges $L --skeleton "$m" --targets most -o "$o"
 refuse "merge-triangles: alpha nan" merge-triangles $L --skeleton "$m" --alpha nan -o "$o"

@@ -9,16 +9,20 @@
 #include <phasemesh/anneal.h>
 #include <phasemesh/category_runs.h>
 #include <phasemesh/fix_illegal_elements.h>
+#include <phasemesh/grid_skeleton.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/pin_nodes.h>
+#include <phasemesh/relax.h>
 #include <phasemesh/skeleton_statistics.h>
 #include <phasemesh/smooth.h>
 #include <phasemesh/snap_anneal.h>
 #include <phasemesh/snap_nodes.h>
 
 #include <catch2/catch.hpp>
+
+#include <limits>
 
 using namespace phasemesh_test;
 namespace params = phasemesh::parameters;
@@ -279,4 +283,123 @@ TEMPLATE_TEST_CASE("modifiers report to a visitor", "[visitor]", PHASEMESH_TEST_
   // A throwing visitor stops the modifier; the mesh stays valid.
   CHECK_THROWS_AS(phasemesh::anneal(mesh, runs, params::visitor(Throwing_visitor())), std::runtime_error);
   CHECK(phasemesh::is_valid_skeleton(mesh, runs.domain()));
+}
+
+// Relax on two elements side by side, every node on a side of the domain so
+// that only the two middle nodes' x is free. The displacement d of the middle
+// line is uniform (the problem is symmetric in y), so each element strains
+// uniformly, which Q4 elements represent exactly, and the x stresses of the
+// two elements balance: c11 d / wl + ol = -c11 d / wr + or, with wl and wr the
+// widths and ol, or the offsets' xx terms (reference/oof2-method.md 3.14):
+//   o_xx = 2 gamma alpha (1 + e) e + 0.5 gamma (1 - alpha) (xx - yy) / (2 (xx + yy)).
+TEMPLATE_TEST_CASE("relax moves the middle of two elements as derived by hand", "[relax]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using Point = typename Mesh::Point;
+  const double alpha = 0.3, gamma = 0.5;
+  // The x of the nodes strictly inside the domain's width.
+  auto middle_x = [](const Mesh& m, double width) {
+    std::vector<double> x;
+    for (auto v : m.vertices()) {
+      const double px = CGAL::to_double(m.point(v).x());
+      if (px > 0 && px < width) x.push_back(px);
+    }
+    return x;
+  };
+  SECTION("homogeneity: the inhomogeneous element shrinks") {
+    // 4 x 2 pixels, one pixel of category 1 in the left 2 x 2 element: its
+    // H = 3/4, e = 1/4; the right element is uniform. Squares: S = 0.
+    const phasemesh::Label_image image(4, 2, {0, 1, 0, 0, 0, 0, 0, 0});
+    const Category_runs runs(image);
+    Mesh mesh;
+    phasemesh::make_grid_skeleton(mesh, runs.domain(), 2, 1);
+    const Mesh before = mesh;
+    const auto report = phasemesh::relax(mesh, runs, params::alpha(alpha).gamma(gamma));
+    require_kept(before, mesh, runs.domain());
+    CHECK(report.iterations == 1);
+    CHECK(report.converged);
+    CHECK_FALSE(report.stopped_by_illegal);
+    const double e = 0.25, offset_left = 2 * gamma * alpha * (1 + e) * e;
+    const double d = -offset_left / (1.0 / 2 + 1.0 / 2); // -0.09375
+    const std::vector<double> x = middle_x(mesh, 4);
+    REQUIRE(x.size() == 2);
+    for (double m : x) CHECK(m == Approx(2 + d).epsilon(1e-9));
+    // With alpha 0 only the shape counts, and squares have S = 0.
+    Mesh shape_only = before;
+    phasemesh::relax(shape_only, runs, params::alpha(0.0).gamma(gamma));
+    CHECK(points_of(shape_only) == points_of(before));
+  }
+  SECTION("shape: the elongated element shortens along its long axis") {
+    // 6 x 2 uniform pixels; the middle nodes moved from x = 3 to x = 2, so the
+    // left element is a 2 x 2 square (S = 0) and the right one 4 x 2: about
+    // its centre xx = 4 * 2^2 = 16, yy = 4 * 1^2 = 4, S_xx = 12 / 40 = 0.3.
+    const phasemesh::Label_image image(6, 2);
+    const Category_runs runs(image);
+    Mesh mesh;
+    phasemesh::make_grid_skeleton(mesh, runs.domain(), 2, 1);
+    for (auto v : mesh.vertices())
+      if (mesh.point(v).x() == 3) mesh.point(v) = Point(2, mesh.point(v).y());
+    const Mesh before = mesh;
+    phasemesh::relax(mesh, runs, params::alpha(alpha).gamma(gamma));
+    require_kept(before, mesh, runs.domain());
+    const double offset_right = 0.5 * gamma * (1 - alpha) * 0.3;
+    const double d = offset_right / (1.0 / 2 + 1.0 / 4); // 0.07
+    const std::vector<double> x = middle_x(mesh, 6);
+    REQUIRE(x.size() == 2);
+    for (double m : x) CHECK(m == Approx(2 + d).epsilon(1e-9));
+  }
+}
+
+TEMPLATE_TEST_CASE("relax keeps the invariants and undoes an iteration that would be illegal", "[relax]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  Mesh mesh = load<Mesh>("modbase");
+  const std::size_t pinned = phasemesh::pin_internal_boundary_nodes(mesh, runs);
+  REQUIRE(pinned > 0);
+  const Mesh before = mesh;
+  // The paper: "This causes inhomogeneous elements to shrink" (modbase is a
+  // grid of squares, where the shape term starts at zero).
+  auto area = [](const Mesh& m, typename Mesh::Face_index f) {
+    std::vector<typename Mesh::Point> p;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) p.push_back(m.point(v));
+    double a = 0;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      a += CGAL::to_double(p[k].x() * p[(k + 1) % p.size()].y() - p[(k + 1) % p.size()].x() * p[k].y());
+    return a / 2;
+  };
+  std::vector<typename Mesh::Face_index> inhomogeneous;
+  for (auto f : mesh.faces())
+    if (phasemesh::element_homogeneity(f, mesh, runs).homogeneity < 1) inhomogeneous.push_back(f);
+  REQUIRE(inhomogeneous.size() == 40);
+  auto inhomogeneous_area = [&](const Mesh& m) {
+    double a = 0;
+    for (auto f : inhomogeneous) a += area(m, f);
+    return a;
+  };
+  Counting_visitor visitor;
+  const auto report = phasemesh::relax(mesh, runs, params::gamma(0.1).number_of_iterations(3).visitor(std::ref(visitor)));
+  require_kept(before, mesh, runs.domain()); // pinned nodes included
+  CHECK(report.iterations == 3);
+  CHECK(report.converged);
+  CHECK(report.solver_iterations > 0);
+  CHECK(points_of(mesh) != points_of(before));
+  CHECK(inhomogeneous_area(mesh) < inhomogeneous_area(before) - 1);
+  CHECK(visitor.events == std::vector<std::string>{"started relax", "progress relax 1/3", "progress relax 2/3",
+                                                   "progress relax 3/3", "finished relax"});
+  // The same input gives the same points.
+  Mesh again = before;
+  phasemesh::relax(again, runs, params::gamma(0.1).number_of_iterations(3));
+  CHECK(points_of(again) == points_of(mesh));
+  // A gamma so large that the first iteration folds elements: undone, stopped.
+  Mesh folded = before;
+  const auto stopped = phasemesh::relax(folded, runs, params::gamma(1000.0).number_of_iterations(3));
+  CHECK(stopped.stopped_by_illegal);
+  CHECK(stopped.iterations == 0);
+  CHECK(points_of(folded) == points_of(before));
+  CHECK(phasemesh::number_of_illegal_elements(folded) == 0);
+  // Bad parameters: a clear error, the mesh untouched.
+  CHECK_THROWS_AS(phasemesh::relax(folded, runs, params::alpha(1.5)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::relax(folded, runs, params::gamma(std::numeric_limits<double>::infinity())),
+                  phasemesh::Invalid_parameter);
+  CHECK(points_of(folded) == points_of(before));
 }

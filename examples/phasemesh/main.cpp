@@ -15,6 +15,7 @@
 #include <phasemesh/anneal.h>
 #include <phasemesh/fix_illegal_elements.h>
 #include <phasemesh/refine.h>
+#include <phasemesh/relax.h>
 #include <phasemesh/smooth.h>
 #include <phasemesh/snap_anneal.h>
 #include <phasemesh/snap_nodes.h>
@@ -366,9 +367,9 @@ inline phasemesh::Acceptance_criterion parse_acceptance_criterion(const std::str
                                      "limited-unconditional");
 }
 
-/// anneal, smooth, snap-nodes, snap-anneal and fix-illegal.
+/// anneal, smooth, snap-nodes, snap-anneal, fix-illegal and relax.
 struct Node_mover_command {
-  enum class Which { anneal, smooth, snap_nodes, snap_anneal, fix_illegal };
+  enum class Which { anneal, smooth, snap_nodes, snap_anneal, fix_illegal, relax };
   Which which;
   Image_options image;
   Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
@@ -376,21 +377,28 @@ struct Node_mover_command {
   std::string skeleton;
   std::string targets = "all";
   std::string criterion = "average-energy";
-  double alpha = 0.3, temperature = 0.0, delta = 1.0;
+  double alpha = 0.3, temperature = 0.0, delta = 1.0, gamma = phasemesh::relax_default_gamma;
   std::size_t iterations = 5;
   unsigned int seed = 0;
 
   Node_mover_command(CLI::App& app, Which w) : which(w) {
-    static const char* names[] = {"anneal", "smooth", "snap-nodes", "snap-anneal", "fix-illegal"};
+    static const char* names[] = {"anneal", "smooth", "snap-nodes", "snap-anneal", "fix-illegal", "relax"};
     static const char* help[] = {"random node moves kept when the energy drops (OOF2's Anneal)",
                                  "move nodes to the average of their neighbours (OOF2's Smooth)",
                                  "move nodes onto transition points of their segments (OOF2's Snap Nodes)",
                                  "anneal with transition points as trial positions (OOF2 2.1's Snap Anneal)",
-                                 "move nodes of illegal elements until none is left (OOF2's Fix Illegal Elements)"};
+                                 "move nodes of illegal elements until none is left (OOF2's Fix Illegal Elements)",
+                                 "move every node by a finite-element solve in which inhomogeneous and elongated "
+                                 "elements contract (OOF2's Relax)"};
     auto* c = app.add_subcommand(names[int(w)], help[int(w)]);
     image.add_to(*c, false, false);
     c->add_option("--skeleton", skeleton, "skeleton (.json); it gives the physical size")->required();
-    if (w != Which::fix_illegal) {
+    if (w == Which::relax) {
+      iterations = 1;
+      c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
+      c->add_option("--gamma", gamma, "strength of the contraction (OOF2's node mobility; default 0.5)");
+      c->add_option("--iterations", iterations, "number of solves (default 1)");
+    } else if (w != Which::fix_illegal) {
       c->add_option("--targets", targets,
                     "all (default), non-boundary, heterogeneous:T, selected-nodes:FILE or "
                     "selected-elements:FILE (indices)");
@@ -403,7 +411,7 @@ struct Node_mover_command {
     if (w == Which::anneal) c->add_option("--delta", delta, "width of the Gaussian moves in pixels (default 1)");
     if (w == Which::anneal || w == Which::smooth || w == Which::snap_anneal)
       c->add_option("--iterations", iterations, "number of iterations (default 5)");
-    c->add_option("--seed", seed, "random seed; the same seed gives the same mesh (default 0)");
+    if (w != Which::relax) c->add_option("--seed", seed, "random seed; the same seed gives the same mesh (default 0)");
     outputs.add_to(*c);
     picture.add_to(*c);
     c->callback([this] { run(); });
@@ -428,7 +436,7 @@ struct Node_mover_command {
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
     outputs.check();
-    const phasemesh::Node_targets t = parse_targets();
+    const phasemesh::Node_targets t = which == Which::relax ? phasemesh::Node_targets::all_nodes() : parse_targets();
     const phasemesh::Acceptance_criterion c = parse_acceptance_criterion(criterion, alpha);
     Skeleton_input in = Skeleton_input::read(skeleton, image);
     const phasemesh::Category_runs runs(in.image);
@@ -446,6 +454,9 @@ struct Node_mover_command {
     case Which::snap_nodes: phasemesh::snap_nodes(in.mesh, runs, parameters); break;
     case Which::snap_anneal: phasemesh::snap_anneal(in.mesh, runs, parameters); break;
     case Which::fix_illegal: phasemesh::fix_illegal_elements(in.mesh, runs, np::random_seed(seed)); break;
+    case Which::relax:
+      phasemesh::relax(in.mesh, runs, np::alpha(alpha).gamma(gamma).number_of_iterations(iterations));
+      break;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto measures = measure(in.mesh, runs);
@@ -569,7 +580,7 @@ int main(int argc, char** argv) {
   snap_refine.add_to(app, true);
   using Which = Node_mover_command::Which;
   Node_mover_command anneal(app, Which::anneal), smooth(app, Which::smooth), snap_nodes(app, Which::snap_nodes),
-      snap_anneal(app, Which::snap_anneal), fix_illegal(app, Which::fix_illegal);
+      snap_anneal(app, Which::snap_anneal), fix_illegal(app, Which::fix_illegal), relax(app, Which::relax);
   using Topology = Topology_command::Which;
   Topology_command split_quads(app, Topology::split_quads), merge_triangles(app, Topology::merge_triangles),
       swap_edges(app, Topology::swap_edges), rationalize(app, Topology::rationalize);

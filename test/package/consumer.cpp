@@ -2,6 +2,7 @@
 #include <phasemesh/grid_skeleton.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/is_valid_skeleton.h>
+#include <phasemesh/relax.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   image.set_physical_size(20, 20);
   phasemesh::Skeleton<CGAL::Exact_predicates_exact_constructions_kernel> mesh;
   phasemesh::make_grid_skeleton(mesh, phasemesh::domain_of(image), 8, 8);
+  phasemesh::relax(mesh, phasemesh::Category_runs(image), phasemesh::parameters::gamma(0.1)); // links phasemesh::relax
   const bool valid = phasemesh::is_valid_skeleton(mesh, phasemesh::domain_of(image));
   std::cout << mesh.number_of_vertices() << ' ' << mesh.number_of_faces() << ' '
             << (valid ? "valid" : "invalid") << '\n';
