@@ -7,6 +7,7 @@
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/category_areas.h>
 #include <phasemesh/energy.h>
+#include <phasemesh/grid_skeleton.h>
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/legality.h>
@@ -18,6 +19,8 @@
 #include <phasemesh/swap_edges.h>
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 using namespace phasemesh_test;
 namespace params = phasemesh::parameters;
@@ -189,4 +192,40 @@ TEMPLATE_TEST_CASE("the measures rationalize and smooth keep are the elements' o
     CHECK(smoothed.accepted > 0);
     require_own_measures(mesh);
   }
+}
+
+// OOF2's rationalshort.py tests two short opposite sides on their own: a
+// 10 x 1 sliver, whose shortest side is not 5 times shorter than the next
+// (both are 1), is still collapsed through both short sides (L3 = 10 >= 5 x 1).
+TEMPLATE_TEST_CASE("remove short sides collapses a quad with two short opposite sides", "[rationalize][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using Point = typename Mesh::Point;
+  const phasemesh::Label_image image(30, 30);
+  const phasemesh::Category_runs runs(image);
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, runs.domain(), 3, 3);
+  // The centre element (10,10)-(20,20) becomes (10,10)-(20,11).
+  for (auto v : mesh.vertices()) {
+    const Point p = mesh.point(v);
+    if ((p.x() == 10 || p.x() == 20) && p.y() == 20) mesh.point(v) = Point(p.x(), 11);
+  }
+  std::size_t centre = 0;
+  for (auto f : mesh.faces()) {
+    double y = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) y = std::max(y, CGAL::to_double(mesh.point(v).y()));
+    if (y == 11) centre = std::size_t(f);
+  }
+  phasemesh::Rationalizers only_short;
+  only_short.split_wide_quads = false;
+  only_short.remove_bad_triangles = false;
+  const auto report = phasemesh::rationalize(
+      mesh, runs,
+      params::element_targets(phasemesh::Element_targets::selected_elements({centre}))
+          .acceptance_criterion(phasemesh::Acceptance_criterion::unconditional(0.3))
+          .rationalizers(only_short));
+  CHECK(report.candidates == 1);
+  CHECK(report.accepted == 1);
+  CHECK(mesh.number_of_faces() == 8); // the sliver is gone, its left and right neighbours are triangles
+  CHECK(phasemesh::check_skeleton(mesh, runs.domain()).valid());
 }

@@ -16,9 +16,9 @@
 // - Remove Short Sides (quads; ratio, OOF2 5.0): with the sides sorted
 //   L1 <= L2 <= L3 <= L4, if L2 >= ratio L1, merge one node of the shortest
 //   side into the other (either way: the quad becomes a triangle, its
-//   neighbour across the side loses that node); if also L3 >= ratio L2 and
-//   the two shortest sides are opposite, the four ways of collapsing both
-//   (the quad disappears).
+//   neighbour across the side loses that node); and, whatever L2 / L1, if
+//   L3 >= ratio L2 and the two shortest sides are opposite, the four ways of
+//   collapsing both (the quad disappears), in OOF2's order (rationalshort.py).
 // - Split Wide Quads (angle, OOF2 150 degrees): a quad whose largest corner
 //   is at least the angle is cut along the diagonal through that corner.
 // - Remove Bad Triangles (acute, OOF2 15 degrees; obtuse, 150): a triangle
@@ -27,8 +27,9 @@
 //   drop the triangle; a triangle -> move the anchor to the midpoint and cut
 //   the pair into two triangles, or flip the shared edge; a quad -> move the
 //   anchor to the midpoint and cut the pair into three triangles, a quad and
-//   a triangle, or a triangle and a quad, or make the same cuts without
-//   moving; nothing if both other corners are pinned. A corner of at most
+//   a triangle, or a triangle and a quad, then the same cuts without moving
+//   (OOF2's candidate order, which decides ties); nothing if both other
+//   corners are pinned. A corner of at most
 //   `acute`: merge one node of the opposite side into the other.
 // Nodes merge only if the merged node may move to the other (not pinned, its
 // fixed coordinates equal); midpoints copy a shared coordinate exactly, and a
@@ -138,13 +139,16 @@ public:
       add_merge(out, {{a, b}});
       add_merge(out, {{b, a}});
     }
-    if ((r_.automatic || (L[1].first >= r_.ratio * L[0].first && L[2].first >= r_.ratio * L[1].first)) &&
-        (s0 + 2) % 4 == s1) {
+    // Two short opposite sides: a test of its own (OOF2's rationalshort.py),
+    // not only when the shortest side alone is short.
+    if ((r_.automatic || L[2].first >= r_.ratio * L[1].first) && (s0 + 2) % 4 == s1) {
       const auto [a1, b1] = ends(s0);
       const auto [a2, b2] = ends(s1);
-      for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j)
-          add_merge(out, {i ? std::make_pair(b1, a1) : std::make_pair(a1, b1), j ? std::make_pair(b2, a2) : std::make_pair(a2, b2)});
+      // OOF2's fix2 order: (a1>b1, a2>b2), (b1>a1, a2>b2), (b1>a1, b2>a2), (a1>b1, b2>a2).
+      add_merge(out, {{a1, b1}, {a2, b2}});
+      add_merge(out, {{b1, a1}, {a2, b2}});
+      add_merge(out, {{b1, a1}, {b2, a2}});
+      add_merge(out, {{a1, b1}, {b2, a2}});
     }
     return out;
   }
@@ -219,10 +223,11 @@ public:
                     {{anchor, s1, q1, q2}, {anchor, q2, s2}},
                     {{anchor, s1, q1}, {anchor, q1, q2, s2}}};
           }
-          for (const auto& cut : cuts) {
-            if (free_anchor) out.push_back(replacement(f, g, anchor, m, cut));
-            out.push_back(replacement(f, g, anchor, std::nullopt, cut)); // flip / re-cut in place
-          }
+          // OOF2's order: every cut with the anchor moved, then every cut in
+          // place (a flip, for a triangle across).
+          if (free_anchor)
+            for (const auto& cut : cuts) out.push_back(replacement(f, g, anchor, m, cut));
+          for (const auto& cut : cuts) out.push_back(replacement(f, g, anchor, std::nullopt, cut));
         }
       }
     }
