@@ -2,18 +2,21 @@
 // minscale sweep (issue 8: it should stay within +-30 % from 1,000 to
 // 100,000 elements), on ellipses968.png and on OOF2's 5000 x 5000 big.png.
 //
-//   sweep_auto [--quick] [--repeats N] [--min-seconds S] [--levels K] IMAGE...
+//   sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...
 //
 // Prints CSV: image,maxscale,minscale,elements,triangles_equivalent,
-// homogeneity_index,seconds,microseconds_per_element,relative (the time per
-// element over the image's median, in the elements range 1,000-100,000).
+// homogeneity_index,seconds,min_seconds,microseconds_per_element,relative.
+// `seconds` is the median of the runs and `min_seconds` their minimum; the
+// time per element and `relative` (the time per element over the image's
+// median, in the elements range 1,000-100,000) come from the minimum, the
+// run least disturbed by the rest of a shared machine (noise only adds).
 // maxscale is the paper's 60 W / 484; minscale halves from 20 W / 484 down
-// to where the mesh passes 100,000 elements (--quick: 30,000). `seconds` is
-// the median of the runs of the meshing alone, under Epick, the image's
-// Category_runs built beforehand: at least N runs (default 3), and more until
-// they add up to S seconds (default 1; this shared machine's timings of a few
-// milliseconds vary by 10-30 % from run to run, so the cheap levels get many
-// runs). --levels K stops after K minscales.
+// to where the mesh passes 100,000 elements (--quick: 30,000). The runs time
+// the meshing alone, under Epick, the image's Category_runs built
+// beforehand, N times per level (default 5) in N rounds over all the levels:
+// on this shared machine the speed drifts by 30 % or more for seconds at a
+// time, and consecutive repeats of one level would all fall in one such
+// spell. --levels K stops after K minscales.
 //
 // An image with more than 64 colours has its colours grouped first, as an
 // OOF2 user would before meshing (big.png is small.ppm scaled up, with 3,158
@@ -80,24 +83,22 @@ std::size_t group_colours(phasemesh::Label_image& image) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  int repeats = 3;
-  double min_seconds = 1.0;
+  int repeats = 5;
   std::size_t levels = 64;
   std::vector<std::string> images;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--min-seconds" && i + 1 < argc) min_seconds = std::atof(argv[++i]);
     else if (a == "--levels" && i + 1 < argc) levels = std::size_t(std::max(1, std::atoi(argv[++i])));
     else images.push_back(a);
   }
   if (images.empty()) {
-    std::cerr << "usage: sweep_auto [--quick] [--repeats N] [--min-seconds S] [--levels K] IMAGE...\n";
+    std::cerr << "usage: sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...\n";
     return 2;
   }
   const std::size_t most = quick ? 30000 : 100000;
-  std::printf("image,maxscale,minscale,elements,triangles_equivalent,homogeneity_index,seconds,"
+  std::printf("image,maxscale,minscale,elements,triangles_equivalent,homogeneity_index,seconds,min_seconds,"
               "microseconds_per_element,relative\n");
   for (const std::string& path : images) {
     try {
@@ -113,38 +114,45 @@ int main(int argc, char** argv) {
       struct Row {
         double minscale;
         std::size_t elements, triangles_equivalent;
-        double index, seconds;
+        double index, seconds, min_seconds;
       };
       std::vector<Row> rows;
+      std::vector<std::vector<double>> times; // per level
+      auto run = [&](double minscale, std::vector<double>& t) {
+        Mesh out;
+        const auto start = std::chrono::steady_clock::now();
+        phasemesh::auto_skeleton(out, runs, phasemesh::parameters::maxscale(maxscale).minscale(minscale).threshold(0.9));
+        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        return out;
+      };
+      // Round 1 finds the levels; the other rounds time every level once
+      // more, in turn, so that a slow spell of the machine falls on a few
+      // runs of different levels instead of on every run of one level.
       for (double minscale = 20 * unit; minscale >= 1.0 / 16; minscale /= 2) {
-        std::vector<double> times;
-        Mesh mesh;
-        double spent = 0;
-        for (int r = 0; r < repeats || spent < min_seconds; ++r) {
-          Mesh out;
-          const auto start = std::chrono::steady_clock::now();
-          phasemesh::auto_skeleton(out, runs, phasemesh::parameters::maxscale(maxscale).minscale(minscale).threshold(0.9));
-          times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-          spent += times.back();
-          mesh = std::move(out);
-        }
-        std::sort(times.begin(), times.end());
+        times.emplace_back();
+        const Mesh mesh = run(minscale, times.back());
         const auto s = phasemesh::skeleton_statistics(mesh, runs);
-        rows.push_back({minscale, s.elements, s.triangles + 2 * s.quads, s.homogeneity_index,
-                        times[times.size() / 2]});
+        rows.push_back({minscale, s.elements, s.triangles + 2 * s.quads, s.homogeneity_index, 0, 0});
         if (s.elements > most || rows.size() >= levels) break;
+      }
+      for (int round = 1; round < repeats; ++round)
+        for (std::size_t k = 0; k < rows.size(); ++k) run(rows[k].minscale, times[k]);
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        std::sort(times[k].begin(), times[k].end());
+        rows[k].seconds = times[k][times[k].size() / 2];
+        rows[k].min_seconds = times[k].front();
       }
       std::vector<double> per;
       for (const Row& r : rows)
-        if (r.elements >= 1000 && r.elements <= 100000) per.push_back(r.seconds / double(r.elements));
+        if (r.elements >= 1000 && r.elements <= 100000) per.push_back(r.min_seconds / double(r.elements));
       std::sort(per.begin(), per.end());
       const double median = per.empty() ? 0 : per[per.size() / 2];
       for (const Row& r : rows) {
-        const double us = 1e6 * r.seconds / double(r.elements);
+        const double us = 1e6 * r.min_seconds / double(r.elements);
         const bool in_range = r.elements >= 1000 && r.elements <= 100000;
-        std::printf("%s,%.4g,%.4g,%zu,%zu,%.5f,%.4f,%.3f,%s\n", name.c_str(), maxscale, r.minscale, r.elements,
-                    r.triangles_equivalent, r.index, r.seconds, us,
-                    in_range && median > 0 ? std::to_string(r.seconds / double(r.elements) / median).substr(0, 5).c_str()
+        std::printf("%s,%.4g,%.4g,%zu,%zu,%.5f,%.4f,%.4f,%.3f,%s\n", name.c_str(), maxscale, r.minscale, r.elements,
+                    r.triangles_equivalent, r.index, r.seconds, r.min_seconds, us,
+                    in_range && median > 0 ? std::to_string(r.min_seconds / double(r.elements) / median).substr(0, 5).c_str()
                                            : "");
         std::fflush(stdout);
       }
