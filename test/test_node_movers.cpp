@@ -402,4 +402,14 @@ TEMPLATE_TEST_CASE("relax keeps the invariants and undoes an iteration that woul
   CHECK_THROWS_AS(phasemesh::relax(folded, runs, params::gamma(std::numeric_limits<double>::infinity())),
                   phasemesh::Invalid_parameter);
   CHECK(points_of(folded) == points_of(before));
+  // An illegal skeleton is not relaxed (OOF2 runs no iteration either).
+  phasemesh::Label_image one(10, 10);
+  one.set_physical_size(1, 1);
+  const Category_runs one_runs(one);
+  Mesh illegal = load<Mesh>("illegal_skeleton");
+  const Mesh illegal_before = illegal;
+  const auto refused = phasemesh::relax(illegal, one_runs);
+  CHECK(refused.stopped_by_illegal);
+  CHECK(refused.iterations == 0);
+  CHECK(points_of(illegal) == points_of(illegal_before));
 }

@@ -43,6 +43,7 @@ struct Local_change {
 template <class Mesh>
 std::vector<typename Mesh::Vertex_index> face_vertices(const Mesh& mesh, typename Mesh::Face_index f) {
   std::vector<typename Mesh::Vertex_index> v;
+  v.reserve(4); // one allocation for a skeleton's elements, not three
   for (auto x : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) v.push_back(x);
   return v;
 }

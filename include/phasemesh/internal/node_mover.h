@@ -94,6 +94,7 @@ public:
 
   std::vector<Face> faces_around(Vertex v) const {
     std::vector<Face> faces;
+    faces.reserve(8);
     for (auto h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_))
       if (!mesh_.is_border(h)) faces.push_back(mesh_.face(h));
     return faces;
@@ -130,6 +131,7 @@ public:
 
   std::vector<Vertex> neighbours(Vertex v) const {
     std::vector<Vertex> n;
+    n.reserve(8);
     for (auto h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_)) n.push_back(mesh_.source(h));
     return n;
   }
