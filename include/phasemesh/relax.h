@@ -45,6 +45,7 @@
 #ifndef PHASEMESH_RELAX_H
 #define PHASEMESH_RELAX_H
 
+#include <phasemesh/internal/lazy_double.h>
 #include <phasemesh/internal/node_mover.h>
 #include <phasemesh/internal/rollback.h>
 
@@ -230,8 +231,8 @@ Relax_report relax(Mesh& mesh, const Category_runs& runs, const NamedParameters&
       std::array<std::size_t, 4> node{};
       std::size_t n = 0;
       for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-        x[n] = CGAL::to_double(mesh.point(v).x());
-        y[n] = CGAL::to_double(mesh.point(v).y());
+        x[n] = internal::x_to_double<Kernel>(mesh.point(v)); // CGAL::to_double, without lazy nodes
+        y[n] = internal::y_to_double<Kernel>(mesh.point(v));
         node[n++] = std::size_t(v);
       }
       // (With alpha 0 the homogeneity has no weight and need not be measured.)
