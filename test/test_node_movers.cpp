@@ -35,6 +35,13 @@ namespace {
 
 phasemesh::Category_runs small_runs(double size) { return phasemesh::Category_runs(small_label_image(size)); }
 
+/// The image of OOF2's illegal_skeleton: 10 x 10 pixels of one category, 1 x 1 units.
+phasemesh::Category_runs illegal_skeleton_runs() {
+  phasemesh::Label_image one(10, 10);
+  one.set_physical_size(1, 1);
+  return phasemesh::Category_runs(one);
+}
+
 template <class Mesh>
 Mesh load(const std::string& name) {
   Mesh mesh;
@@ -160,9 +167,7 @@ TEMPLATE_TEST_CASE("smooth's memory of refused nodes changes nothing", "[smooth]
 
 TEMPLATE_TEST_CASE("fix_illegal_elements leaves no illegal element", "[fix_illegal][oof2]", PHASEMESH_TEST_KERNELS) {
   using Mesh = phasemesh::Skeleton<TestType>;
-  phasemesh::Label_image one(10, 10);
-  one.set_physical_size(1, 1);
-  const Category_runs runs(one);
+  const Category_runs runs = illegal_skeleton_runs();
   Mesh mesh = load<Mesh>("illegal_skeleton");
   const Mesh before = mesh;
   const auto report = phasemesh::fix_illegal_elements(mesh, runs);
@@ -403,9 +408,7 @@ TEMPLATE_TEST_CASE("relax keeps the invariants and undoes an iteration that woul
                   phasemesh::Invalid_parameter);
   CHECK(points_of(folded) == points_of(before));
   // An illegal skeleton is not relaxed (OOF2 runs no iteration either).
-  phasemesh::Label_image one(10, 10);
-  one.set_physical_size(1, 1);
-  const Category_runs one_runs(one);
+  const Category_runs one_runs = illegal_skeleton_runs();
   Mesh illegal = load<Mesh>("illegal_skeleton");
   const Mesh illegal_before = illegal;
   const auto refused = phasemesh::relax(illegal, one_runs);

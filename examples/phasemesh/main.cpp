@@ -395,7 +395,6 @@ struct Node_mover_command {
     c->add_option("--skeleton", skeleton, "skeleton (.json); it gives the physical size")->required();
     if (w == Which::relax) {
       iterations = 1;
-      c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
       c->add_option("--gamma", gamma, "strength of the contraction (OOF2's node mobility; default 0.5)");
       c->add_option("--iterations", iterations, "number of solves (default 1)");
     } else if (w != Which::fix_illegal) {
@@ -404,8 +403,9 @@ struct Node_mover_command {
                     "selected-elements:FILE (indices)");
       c->add_option("--criterion", criterion,
                     "average-energy (default), unconditional, limited-average-energy or limited-unconditional");
-      c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
     }
+    if (w != Which::fix_illegal)
+      c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
     if (w == Which::anneal || w == Which::smooth)
       c->add_option("--temperature", temperature, "T of the Metropolis rule exp(-dE/T) (default 0)");
     if (w == Which::anneal) c->add_option("--delta", delta, "width of the Gaussian moves in pixels (default 1)");

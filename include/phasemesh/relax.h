@@ -78,6 +78,9 @@ struct Relax_report {
 
 namespace internal {
 
+/// Relax's material: OOF2's default IsotropicElasticity in plane strain.
+constexpr double relax_c11 = 1.0, relax_c12 = 0.5, relax_c44 = 0.5 * (relax_c11 - relax_c12);
+
 /// The element matrices of Relax for one element with corners (x[k], y[k]),
 /// k < n (3 or 4, counter-clockwise), under the stress offset
 /// (sxx, syy, sxy): the stiffness (2n x 2n, dofs x0 y0 x1 y1 ...) and the
@@ -91,8 +94,7 @@ struct Relax_element_system {
 inline Relax_element_system relax_element_system(const double* x, const double* y, std::size_t n,
                                                  const std::array<double, 3>& offset) {
   // Plane strain, Voigt order (xx, yy, xy) with the engineering shear strain.
-  constexpr double c11 = 1.0, c12 = 0.5, c44 = 0.5 * (c11 - c12);
-  const double d[3][3] = {{c11, c12, 0}, {c12, c11, 0}, {0, 0, c44}};
+  const double d[3][3] = {{relax_c11, relax_c12, 0}, {relax_c12, relax_c11, 0}, {0, 0, relax_c44}};
   Relax_element_system s;
   s.n = n;
   // Adds w * B^T D B and -w * B^T offset for the shape-function gradients
@@ -172,12 +174,11 @@ inline std::array<double, 3> relax_offset(const double* x, const double* y, std:
   double trace = xx + yy;
   if (trace == 0) trace = 1; // as OOF2
   const double s_xx = (xx - yy) / (2 * trace), s_xy = xy / trace;
-  constexpr double c11 = 1.0, c12 = 0.5, c44 = 0.5 * (c11 - c12);
-  const double isotropic = alpha * gamma * (1 + e) * e * (c11 + 2 * c12);
+  const double isotropic = alpha * gamma * (1 + e) * e * (relax_c11 + 2 * relax_c12);
   // C : S for a traceless S (S_yy = -S_xx, S_zz = 0); the shear term doubled
   // as OOF2's off-diagonal sum.
-  const double deviatoric_xx = (1 - alpha) * gamma * (c11 - c12) * s_xx;
-  return {isotropic + deviatoric_xx, isotropic - deviatoric_xx, 2 * (1 - alpha) * gamma * c44 * s_xy};
+  const double deviatoric_xx = (1 - alpha) * gamma * (relax_c11 - relax_c12) * s_xx;
+  return {isotropic + deviatoric_xx, isotropic - deviatoric_xx, 2 * (1 - alpha) * gamma * relax_c44 * s_xy};
 }
 
 } // namespace internal
