@@ -6,9 +6,11 @@
 #include "test_support.h"
 
 #include <phasemesh/auto_skeleton.h>
+#include <phasemesh/homogeneity.h>
 #include <phasemesh/io/fe_mesh.h>
 #include <phasemesh/io/png_picture.h>
 #include <phasemesh/io/read_image.h>
+#include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/skeleton_statistics.h>
 
@@ -162,6 +164,49 @@ TEMPLATE_TEST_CASE("CHK6: auto on small.ppm at 20 x 20 is OOF2's realisation", "
   for (auto v : mesh.vertices()) still_pinned += get(pinned, v) ? 1 : 0;
   CHECK(still_pinned == 0);
   CHECK(std::isnan(phasemesh::auto_skeleton(mesh, runs, params::maxscale(150).minscale(10)).steps[0].homogeneity_index));
+}
+
+TEMPLATE_TEST_CASE("CHK6: every node OOF2's Auto pinned is a node of our snap-refined skeleton", "[auto][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  // Auto's steps 1-3 (grid, four bisections, snap refine) are deterministic, in OOF2 as here; only Rationalize
+  // and Smooth are random. Step 5 pins the internal boundary nodes (elements of different dominant categories
+  // around them) and Smooth leaves them where they are, so in OOF2's realisation of CHK6 those nodes still sit
+  // where OOF2's snap refine put them (or where Rationalize moved them). All 114 of them must be nodes of our
+  // skeleton after step 3: a different rule choice, bisection point or transition point would miss some.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Label_image image = small_label_image(20);
+  const phasemesh::Category_runs runs(image);
+  Mesh oof2;
+  phasemesh::read_skeleton_json(reference_skeleton("autoskel"), oof2);
+  phasemesh::compute_homogeneity(oof2, runs);
+  const auto category = phasemesh::category_map(oof2);
+  std::vector<std::pair<double, double>> pinned_by_oof2;
+  for (auto v : oof2.vertices()) {
+    std::set<int> around;
+    for (auto f : CGAL::faces_around_target(oof2.halfedge(v), oof2))
+      if (f != Mesh::null_face()) around.insert(get(category, f));
+    if (around.size() > 1)
+      pinned_by_oof2.push_back({CGAL::to_double(oof2.point(v).x()), CGAL::to_double(oof2.point(v).y())});
+  }
+  CHECK(pinned_by_oof2.size() == 114); // as derived/autoskel_elements.csv's dominant categories give
+
+  phasemesh::Auto_steps steps;
+  steps.rationalize = steps.pin_internal_boundary_nodes = steps.smooth = false;
+  Mesh ours;
+  phasemesh::auto_skeleton(ours, runs, params::maxscale(150).minscale(10).threshold(0.9).auto_steps(steps));
+  CHECK(ours.number_of_faces() == 389);
+  std::ostringstream missing;
+  std::size_t found = 0;
+  for (const auto& [x, y] : pinned_by_oof2) {
+    bool here = false;
+    for (auto v : ours.vertices())
+      here = here || (std::abs(CGAL::to_double(ours.point(v).x()) - x) <= 1e-9 &&
+                      std::abs(CGAL::to_double(ours.point(v).y()) - y) <= 1e-9);
+    if (here) ++found;
+    else missing << " (" << x << ", " << y << ")";
+  }
+  INFO("OOF2's pinned nodes missing from our skeleton:" << missing.str());
+  CHECK(found == pinned_by_oof2.size());
 }
 
 TEST_CASE("auto reproduces OOF2 2.3.3's Auto on the baseline images", "[auto][oof2][baseline]") {
