@@ -21,6 +21,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <optional>
 
 using namespace phasemesh_test;
 namespace params = phasemesh::parameters;
@@ -227,5 +228,63 @@ TEMPLATE_TEST_CASE("remove short sides collapses a quad with two short opposite 
   CHECK(report.candidates == 1);
   CHECK(report.accepted == 1);
   CHECK(mesh.number_of_faces() == 8); // the sliver is gone, its left and right neighbours are triangles
+  CHECK(phasemesh::check_skeleton(mesh, runs.domain()).valid());
+}
+
+TEMPLATE_TEST_CASE("rationalize leaves the elements a change makes to the next pass, as OOF2 2.3", "[rationalize][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  // Two slivers stacked in the middle column, C (y 10 to 10.5) over D (10.5 to 11); the nodes at y = 10 are
+  // pinned, so C collapses only by merging its top corners down, which replaces D by D' = (10,10)-(20,11),
+  // a sliver too. OOF2 2.3 does not visit D' in the same pass (2.1 appended it, which could loop forever);
+  // visited, it collapses.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using Point = typename Mesh::Point;
+  const phasemesh::Label_image image(30, 30);
+  const phasemesh::Category_runs runs(image);
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, runs.domain(), 3, 4); // rows at y = 0, 7.5, 15, 22.5, 30
+  auto pinned = phasemesh::pinned_map(mesh);
+  for (auto v : mesh.vertices()) {
+    const Point p = mesh.point(v);
+    if (p.y() == 7.5) mesh.point(v) = Point(p.x(), 10);
+    if (p.y() == 15) mesh.point(v) = Point(p.x(), 10.5);
+    if (p.y() == 22.5) mesh.point(v) = Point(p.x(), 11);
+    put(pinned, v, mesh.point(v).y() == 10);
+  }
+  auto element_with = [&](double x0, double y0, double x1, double y1) {
+    for (auto f : mesh.faces()) {
+      double lo_x = 1e9, lo_y = 1e9, hi_x = -1e9, hi_y = -1e9;
+      for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+        lo_x = std::min(lo_x, CGAL::to_double(mesh.point(v).x()));
+        lo_y = std::min(lo_y, CGAL::to_double(mesh.point(v).y()));
+        hi_x = std::max(hi_x, CGAL::to_double(mesh.point(v).x()));
+        hi_y = std::max(hi_y, CGAL::to_double(mesh.point(v).y()));
+      }
+      if (mesh.degree(f) == 4 && lo_x == x0 && lo_y == y0 && hi_x == x1 && hi_y == y1) return std::optional<std::size_t>(f);
+    }
+    return std::optional<std::size_t>();
+  };
+  phasemesh::Rationalizers only_short;
+  only_short.split_wide_quads = false;
+  only_short.remove_bad_triangles = false;
+  only_short.iterations = 1;
+  const auto rationalize_element = [&](std::size_t f) {
+    return phasemesh::rationalize(mesh, runs,
+                                  params::element_targets(phasemesh::Element_targets::selected_elements({f}))
+                                      .acceptance_criterion(phasemesh::Acceptance_criterion::average_energy(0.3))
+                                      .rationalizers(only_short));
+  };
+  const auto c = element_with(10, 10, 20, 10.5);
+  REQUIRE(c);
+  const auto first = rationalize_element(*c);
+  CHECK(first.candidates == 1); // OOF2 2.1's appending: 3 candidates, 3 accepted, 8 elements
+  CHECK(first.accepted == 1);
+  CHECK(mesh.number_of_faces() == 11);
+  CHECK(phasemesh::check_skeleton(mesh, runs.domain()).valid());
+  const auto d = element_with(10, 10, 20, 11); // D' waits
+  REQUIRE(d);
+  const auto second = rationalize_element(*d);
+  CHECK(second.accepted == 1);
+  CHECK_FALSE(element_with(10, 10, 20, 11));
   CHECK(phasemesh::check_skeleton(mesh, runs.domain()).valid());
 }

@@ -8,11 +8,12 @@
 // Each iteration runs each rationalizer once, in the order given. A
 // rationalizer shuffles the target elements and, for each one not removed or
 // replaced earlier in its pass, proposes changes; the acceptance criterion
-// picks one or none. As in OOF2 (rationalize.py with the criterion's
-// addSubstitute), an element that a merge replaced by itself less the merged
-// node joins the end of the pass when the criterion asks for a decrease
-// (average_energy, limited_average_energy), so a chain of slivers along a
-// phase boundary goes in one pass; elements made anew wait for the next.
+// picks one or none. The elements a change makes (including an element
+// replaced by itself less a merged node) are not in the pass: they wait for
+// the next rationalizer or iteration. This is OOF2 2.3's rule
+// (reference/oof2-method.md section 3.12); OOF2 2.1 appended the replacing
+// elements to the pass, which could loop forever, and 2.2 replaced that with
+// `iterations`.
 // - Remove Short Sides (quads; ratio, OOF2 5.0): with the sides sorted
 //   L1 <= L2 <= L3 <= L4, if L2 >= ratio L1, merge one node of the shortest
 //   side into the other (either way: the quad becomes a triangle, its
@@ -49,7 +50,6 @@
 #include <phasemesh/split_quads.h>
 
 #include <cmath>
-#include <set>
 
 namespace phasemesh {
 
@@ -284,10 +284,9 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         continue;
       std::vector<Face> order = internal::element_target_list(mover, targets);
       random.shuffle(order);
-      std::set<Face> done;
       for (std::size_t next = 0; next < order.size(); ++next) {
         const Face f = order[next];
-        if (mesh.is_removed(f) || done.count(f)) continue;
+        if (mesh.is_removed(f)) continue; // removed or replaced earlier in this pass
         const auto candidates = which == 0 ? worker.short_sides(f) : which == 1 ? worker.wide_quads(f) : worker.bad_triangles(f);
         if (candidates.empty()) continue;
         ++report.candidates;
@@ -298,19 +297,7 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         const auto choice = choose_change(criterion, changes);
         if (!choice) continue;
         const auto& chosen = candidates[*choice];
-        // As OOF2's Rationalizer: an element standing for one not yet
-        // processed in this pass (the same element with a node merged away)
-        // joins the pass when the criterion asks for a decrease (OOF2's
-        // addSubstitute); elements inserted anew are not in the pass.
-        std::vector<bool> join;
-        for (Face old : chosen.replaces)
-          join.push_back(old != Mesh::null_face() && criterion.needs_decrease() && !done.count(old));
-        for (Face removed : chosen.remove) done.insert(removed);
-        if (const auto added = internal::apply_local_change(mover, mesh, chosen, &measures[*choice])) {
-          for (std::size_t k = 0; k < join.size(); ++k)
-            if (join[k]) order.push_back((*added)[k]);
-          ++report.accepted;
-        }
+        if (internal::apply_local_change(mover, mesh, chosen, &measures[*choice])) ++report.accepted;
       }
     }
     internal::unwrap_visitor(visitor).progress("rationalize", iteration + 1, rationalizers.iterations);

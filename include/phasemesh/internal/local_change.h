@@ -34,10 +34,6 @@ struct Local_change {
   std::vector<std::vector<Vertex>> add;
   std::vector<std::pair<Vertex, typename Mesh::Point>> moves;
   std::vector<Vertex> dropped; ///< nodes merged away: no added polygon uses them
-  /// Empty, or one entry per polygon of `add`: the removed element it stands
-  /// for (OOF2's substitution: the element with a node renamed), or
-  /// Mesh::null_face() for a polygon inserted anew.
-  std::vector<Face> replaces;
 };
 
 template <class Mesh>
@@ -72,10 +68,7 @@ Local_change<Mesh> merge_change(const Mesh& mesh,
       if (polygon.empty() || polygon.back() != w) polygon.push_back(w);
     }
     while (polygon.size() > 1 && polygon.front() == polygon.back()) polygon.pop_back();
-    if (polygon.size() >= 3) {
-      c.add.push_back(polygon);
-      c.replaces.push_back(f);
-    }
+    if (polygon.size() >= 3) c.add.push_back(polygon);
   }
   return c;
 }
