@@ -165,6 +165,51 @@ TEMPLATE_TEST_CASE("smooth's memory of refused nodes changes nothing", "[smooth]
   CHECK(a.rejected > 100); // most refusals in the later iterations are remembered ones
 }
 
+TEMPLATE_TEST_CASE("a move refused by the energy bound is refused by the full measurement", "[smooth][anneal]",
+                   PHASEMESH_TEST_KERNELS) {
+  // At temperature 0 under Average Energy the node movers stop measuring a
+  // one-node move once a lower bound of its energy after (new shapes, an
+  // upper bound of each new H from the area the move adds) exceeds the
+  // energy before. Every such move must have deltaE > 0 when measured in
+  // full, and the bound must lie below the full deltaE.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using Point = typename Mesh::Point;
+  const Category_runs runs = small_runs(20);
+  for (const double alpha : {0.3, 0.9}) {
+    Mesh mesh = load<Mesh>("modsecond");
+    phasemesh::internal::Node_mover<Mesh, TestType> mover(mesh, runs, TestType(),
+                                                          Acceptance_criterion::average_energy(alpha));
+    std::size_t bounded = 0, trials = 0;
+    for (auto v : mesh.vertices()) {
+      if (!mover.movable(v)) continue;
+      const Point p = mesh.point(v);
+      std::vector<Point> targets{mover.neighbour_average(v)};
+      for (const auto& [dx, dy] : {std::pair<double, double>{0.3, 0}, {-0.3, 0}, {0, 0.3}, {0, -0.3}, {0.1, 0.1},
+                                   {-0.1, 0.05}, {0.02, -0.03}})
+        targets.push_back(mover.clamp(v, Point(p.x() + dx, p.y() + dy)));
+      for (const Point& q : targets) {
+        const typename decltype(mover)::Moves moves{{v, q}};
+        mover.bound_refusals(false);
+        const phasemesh::Trial_change full = mover.evaluate(moves);
+        mover.bound_refusals(true);
+        const phasemesh::Trial_change quick = mover.evaluate(moves);
+        ++trials;
+        if (quick.delta_energy == full.delta_energy) continue;
+        ++bounded;
+        INFO("node " << std::size_t(v) << ": bound " << quick.delta_energy << ", measured " << full.delta_energy);
+        CHECK(quick.legal);
+        CHECK(full.legal);
+        CHECK(full.delta_energy > 0);
+        CHECK(quick.delta_energy <= full.delta_energy + 1e-12);
+        CHECK(quick.delta_energy > 0);
+      }
+    }
+    INFO("alpha " << alpha << ": " << bounded << " of " << trials << " trials settled by the bound");
+    CHECK(bounded * 10 > trials); // the bound is not vacuous
+    CHECK(points_of(mesh) == points_of(load<Mesh>("modsecond"))); // evaluating moves nothing
+  }
+}
+
 TEMPLATE_TEST_CASE("fix_illegal_elements leaves no illegal element", "[fix_illegal][oof2]", PHASEMESH_TEST_KERNELS) {
   using Mesh = phasemesh::Skeleton<TestType>;
   const Category_runs runs = illegal_skeleton_runs();

@@ -6,7 +6,11 @@
 // measuring the elements around them, and moving them back; only those
 // elements are measured, and the measurements are kept so that committing the
 // change costs nothing more. Moves keep a node's fixed coordinates (OOF2's
-// moveTo); pinned nodes and corners are never moved.
+// moveTo); pinned nodes and corners are never moved. Under Average Energy at
+// temperature 0 (where only deltaE < 0 matters), a one-node move is refused
+// without measuring its areas when a lower bound of the energy after it
+// already exceeds the energy before (energy_after_lower_bound): the same
+// decisions, fewer area computations.
 //
 // Homogeneity is measured with internal::measured_homogeneity
 // (phasemesh/category_areas.h): under an exact kernel the areas are filtered
@@ -37,6 +41,8 @@
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <optional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -183,6 +189,19 @@ public:
     }
     pending_.clear();
     Trial_change change;
+    if (bounded_refusals_ && moves.size() == 1 && !stays) {
+      // A lower bound of the energy after the move, from the new shapes and
+      // an upper bound of each new homogeneity: if it already exceeds the
+      // energy before, the move is refused whatever the areas, and they are
+      // not computed.
+      const std::optional<double> lower = energy_after_lower_bound(faces, moves[0].first, old[0]);
+      if (lower && *lower - before > 1e-9 * (1 + std::abs(before))) {
+        mesh_.point(moves[0].first) = old[0];
+        pending_moves_.clear();
+        change.delta_energy = (*lower - before) / double(faces.size());
+        return change;
+      }
+    }
     double after = 0;
     for (Face f : faces) {
       const Measure& own = cache_[std::size_t(f)]; // measure(f) above made it valid
@@ -201,6 +220,16 @@ public:
     change.delta_energy = faces.empty() ? 0.0 : (after - before) / double(faces.size());
     pending_moves_ = moves;
     return change;
+  }
+
+  /// Lets evaluate() stop early on a single-node move that the criterion
+  /// must refuse (energy_after_lower_bound above the energy before): its
+  /// Trial_change then has a delta_energy that is a positive lower bound,
+  /// not the value. Only for a caller that compares with 0 and nothing else:
+  /// Average Energy at temperature 0 (fiddle_nodes switches it on).
+  void bound_refusals(bool on) {
+    bounded_refusals_ = on && criterion_.kind == Acceptance_criterion::Kind::average_energy &&
+                        needs_homogeneity() && needs_shape();
   }
 
   /// Applies `moves`; their measurements are reused if `moves` was the last
@@ -355,6 +384,60 @@ private:
     return m;
   }
 
+  // A lower bound of the summed energy of `faces` with node v moved from
+  // `from` to its current position, or nothing (an element illegal before or
+  // after, or not a triangle or a quad). Moving a corner p of a convex
+  // polygon to p' changes every category's area by the signed areas of the
+  // triangles (a, p', p) and (p', b, p), a and b its neighbouring corners
+  // (the boundary of (a, p', b) less (a, p, b) is theirs); so the dominant
+  // category gains at most the positively oriented ones, P, and
+  // H' <= (H A + P) / A'. The shape energies are the ones compute() finds.
+  std::optional<double> energy_after_lower_bound(const std::vector<Face>& faces, Vertex v, const Point& from) const {
+    const double a = criterion_.alpha;
+    const auto [px, py] = corner_coordinates<double>(from, gt_);
+    const auto [qx, qy] = corner_coordinates<double>(mesh_.point(v), gt_);
+    double lower = 0;
+    for (Face f : faces) {
+      const Measure& before = cache_[std::size_t(f)];
+      if (!before.valid || before.illegal) return std::nullopt;
+      const auto e = element_points(f, mesh_, mesh_.points());
+      if (e.size > 4 || is_illegal_polygon(e.point.data(), e.size, gt_)) return std::nullopt;
+      double x[4], y[4];
+      std::size_t at = e.size;
+      std::size_t k = 0;
+      for (auto w : CGAL::vertices_around_face(mesh_.halfedge(f), mesh_)) {
+        std::tie(x[k], y[k]) = corner_coordinates<double>(mesh_.point(w), gt_);
+        if (w == v) at = k;
+        ++k;
+      }
+      if (at == e.size) return std::nullopt;
+      auto twice_area = [&] {
+        double sum = 0;
+        for (std::size_t i = 0; i < e.size; ++i) {
+          const std::size_t j = i + 1 == e.size ? 0 : i + 1;
+          sum += x[i] * y[j] - x[j] * y[i];
+        }
+        return sum;
+      };
+      const double area_after = twice_area() / 2;
+      const double qx_here = x[at], qy_here = y[at];
+      x[at] = px;
+      y[at] = py;
+      const double area_before = twice_area() / 2;
+      x[at] = qx_here;
+      y[at] = qy_here;
+      const std::size_t prev = at == 0 ? e.size - 1 : at - 1, next = at + 1 == e.size ? 0 : at + 1;
+      auto positive = [](double x0, double y0, double x1, double y1, double x2, double y2) {
+        return (std::max)(0.0, ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) / 2);
+      };
+      const double gained = positive(x[prev], y[prev], qx, qy, px, py) + positive(qx, qy, x[next], y[next], px, py);
+      if (!(area_after > 0) || !(area_before > 0)) return std::nullopt;
+      const double h = (std::min)(1.0, (before.homogeneity * area_before + gained) / area_after + 1e-9);
+      lower += a * (1 - h) + (1 - a) * shape_energy(e.point.data(), e.size, gt_);
+    }
+    return lower;
+  }
+
   double measure_homogeneity(Face f) {
     if (needs_homogeneity()) return measure(f).homogeneity;
     return compute_full(f).homogeneity;
@@ -373,6 +456,7 @@ private:
   std::vector<Measure> cache_;
   std::vector<std::pair<Face, Measure>> pending_;
   Moves pending_moves_;
+  bool bounded_refusals_ = false;
 };
 
 /// The iteration loop of Anneal, Smooth and Snap Anneal: each iteration
@@ -407,6 +491,9 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
       if (!mesh.is_border(h))
         for (auto w : CGAL::vertices_around_face(h, mesh)) refused_before[std::size_t(w)] = 0;
   };
+  // At T = 0 Average Energy only asks whether deltaE < 0: a move proven
+  // refused by a bound need not be measured (the same decisions).
+  mover.bound_refusals(temperature == 0);
   for (std::size_t iteration = 0; iteration < control.cap(); ++iteration) {
     if (iteration == 0 || targets.kind == Node_targets::Kind::heterogeneous_elements) nodes = mover.targets(targets);
     random.shuffle(nodes);
