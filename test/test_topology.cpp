@@ -231,6 +231,54 @@ TEMPLATE_TEST_CASE("remove short sides collapses a quad with two short opposite 
   CHECK(phasemesh::check_skeleton(mesh, runs.domain()).valid());
 }
 
+TEMPLATE_TEST_CASE("rationalize's bound settles only candidates that cannot be chosen", "[rationalize]",
+                   PHASEMESH_TEST_KERNELS) {
+  // Rationalize evaluates an element's candidates against `beat` (the best
+  // deltaE so far, 0 under Average Energy): a candidate with an illegal
+  // polygon stops before any area, and one whose deltaE without the
+  // homogeneity parts is above `beat` is returned with that bound. Both must
+  // agree with the full evaluation: the same legality, and a bound above
+  // `beat` and below the full deltaE.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Category_runs runs = small_runs(20);
+  for (const double alpha : {0.3, 0.8}) {
+    Mesh mesh;
+    phasemesh::read_skeleton_json(reference_skeleton("modsecond"), mesh);
+    phasemesh::internal::Node_mover<Mesh, TestType> mover(mesh, runs, TestType(),
+                                                          phasemesh::Acceptance_criterion::average_energy(alpha));
+    phasemesh::Rationalizers every;
+    every.automatic = true; // every rationalizer proposes its fix
+    phasemesh::internal::Rationalizer_worker<Mesh, decltype(mover)> worker(mesh, mover, every);
+    std::size_t candidates = 0, settled = 0, illegal = 0;
+    for (auto f : mesh.faces()) {
+      for (int which = 0; which < 3; ++which) {
+        const auto changes = which == 0 ? worker.short_sides(f) : which == 1 ? worker.wide_quads(f) : worker.bad_triangles(f);
+        for (const auto& c : changes) {
+          std::vector<typename decltype(mover)::Measure> measures;
+          const phasemesh::Trial_change full = phasemesh::internal::evaluate_local_change(mover, mesh, c, &measures);
+          for (const double beat : {0.0, full.delta_energy - 0.05, full.delta_energy + 0.05, -1.0}) {
+            ++candidates;
+            const phasemesh::Trial_change quick = phasemesh::internal::evaluate_local_change(mover, mesh, c, &measures, beat);
+            CHECK(quick.legal == full.legal);
+            if (!full.legal) {
+              ++illegal;
+              continue;
+            }
+            if (quick.delta_energy == full.delta_energy) continue;
+            ++settled;
+            INFO("beat " << beat << ": bound " << quick.delta_energy << ", full " << full.delta_energy);
+            CHECK(quick.delta_energy > beat);
+            CHECK(quick.delta_energy <= full.delta_energy);
+          }
+        }
+      }
+    }
+    INFO("alpha " << alpha << ": " << settled << " of " << candidates << " settled by the bound, " << illegal << " illegal");
+    CHECK(settled * 10 > candidates);
+    CHECK(illegal > 0);
+  }
+}
+
 TEMPLATE_TEST_CASE("rationalize leaves the elements a change makes to the next pass, as OOF2 2.3", "[rationalize][oof2]",
                    PHASEMESH_TEST_KERNELS) {
   // Two slivers stacked in the middle column, C (y 10 to 10.5) over D (10.5 to 11); the nodes at y = 10 are

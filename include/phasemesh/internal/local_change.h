@@ -75,9 +75,18 @@ Local_change<Mesh> merge_change(const Mesh& mesh,
 
 /// Evaluates `c`; if `measures` is given, it receives the measure of each
 /// polygon of c.add (for apply_local_change).
+///
+/// With `beat`, the caller only wants to know whether deltaE < beat (the
+/// best of the changes so far, or 0 under a criterion that needs a
+/// decrease; not with the Limited criteria): a change with an illegal polygon
+/// is returned illegal before any area is computed, and one whose deltaE
+/// with every homogeneity part left out (a lower bound) is already above
+/// `beat` is returned with that bound as its delta_energy and no areas
+/// computed. Neither can be the change a criterion chooses.
 template <class Mover, class Mesh>
 Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_change<Mesh>& c,
-                                   std::vector<typename Mover::Measure>* measures = nullptr) {
+                                   std::vector<typename Mover::Measure>* measures = nullptr,
+                                   std::optional<double> beat = std::nullopt) {
   Trial_change change;
   if (measures) measures->clear();
   if (c.remove.empty()) {
@@ -87,20 +96,41 @@ Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_c
   double before = 0;
   for (auto f : c.remove) before += mover.energy(mover.measure(f));
   std::map<typename Mesh::Vertex_index, typename Mesh::Point> moved(c.moves.begin(), c.moves.end());
-  double after = 0;
+  std::vector<std::vector<typename Mesh::Point>> corners;
+  std::vector<typename Mover::Measure> shapes;
+  double lower = 0;
   for (const auto& polygon : c.add) {
     std::vector<typename Mesh::Point> p;
     for (auto v : polygon) {
       const auto m = moved.find(v);
       p.push_back(m == moved.end() ? mesh.point(v) : m->second);
     }
-    const auto m = mover.measure_polygon(p);
+    shapes.push_back(mover.measure_polygon_shape(p));
+    if (shapes.back().illegal) {
+      change.legal = false;
+      if (beat) return change;
+    } else {
+      lower += mover.energy_lower_bound(shapes.back());
+    }
+    corners.push_back(std::move(p));
+  }
+  const double mean_before = before / double(c.remove.size());
+  if (beat && change.legal) {
+    const double bound = (c.add.empty() ? 0.0 : lower / double(c.add.size())) - mean_before;
+    if (bound > *beat) {
+      change.delta_energy = bound;
+      return change;
+    }
+  }
+  double after = 0;
+  for (std::size_t k = 0; k < c.add.size(); ++k) {
+    auto& m = shapes[k];
+    mover.complete_polygon_measure(m, corners[k]);
     if (measures) measures->push_back(m);
-    if (m.illegal) change.legal = false;
     after += mover.energy(m);
     if (mover.criterion().limited()) change.after.push_back({m.homogeneity, m.shape, std::nullopt, std::nullopt});
   }
-  change.delta_energy = (c.add.empty() ? 0.0 : after / double(c.add.size())) - before / double(c.remove.size());
+  change.delta_energy = (c.add.empty() ? 0.0 : after / double(c.add.size())) - mean_before;
   return change;
 }
 

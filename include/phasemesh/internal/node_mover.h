@@ -296,17 +296,34 @@ public:
 
   /// The measure of a polygon that is not (yet) an element.
   Measure measure_polygon(const std::vector<Point>& corners) const {
+    Measure m = measure_polygon_shape(corners);
+    complete_polygon_measure(m, corners);
+    return m;
+  }
+  /// The part of measure_polygon that needs no areas: legality and the shape
+  /// energy (complete_polygon_measure adds the homogeneity).
+  Measure measure_polygon_shape(const std::vector<Point>& corners) const {
     Measure m;
     m.valid = true;
     m.illegal = is_illegal_polygon(corners.data(), corners.size(), gt_);
-    if (m.illegal) return m;
-    if (needs_homogeneity()) {
-      const auto h = measured_homogeneity(corners.data(), corners.size(), runs_, gt_);
-      m.homogeneity = h.homogeneity;
-      m.category = h.category;
-    }
-    if (needs_shape()) m.shape = shape_energy(corners.data(), corners.size(), gt_);
+    if (!m.illegal && needs_shape()) m.shape = shape_energy(corners.data(), corners.size(), gt_);
     return m;
+  }
+  void complete_polygon_measure(Measure& m, const std::vector<Point>& corners) const {
+    if (m.illegal || !needs_homogeneity()) return;
+    const auto h = measured_homogeneity(corners.data(), corners.size(), runs_, gt_);
+    m.homogeneity = h.homogeneity;
+    m.category = h.category;
+  }
+  /// A lower bound of energy(m) for a measure_polygon_shape measure m of a
+  /// legal polygon, whatever its homogeneity: the shape part (the energy's
+  /// homogeneity part is >= 0; in floating point too, since rounding is
+  /// monotonic).
+  double energy_lower_bound(const Measure& m) const {
+    const double a = criterion_.alpha;
+    if (a == 1) return 0;
+    if (a == 0) return m.shape;
+    return (1 - a) * m.shape;
   }
 
   /// The dominant category of f (computed if the energy does not need it).
