@@ -284,8 +284,7 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         continue;
       std::vector<Face> order = internal::element_target_list(mover, targets);
       random.shuffle(order);
-      for (std::size_t next = 0; next < order.size(); ++next) {
-        const Face f = order[next];
+      for (const Face f : order) {
         if (mesh.is_removed(f)) continue; // removed or replaced earlier in this pass
         const auto candidates = which == 0 ? worker.short_sides(f) : which == 1 ? worker.wide_quads(f) : worker.bad_triangles(f);
         if (candidates.empty()) continue;
