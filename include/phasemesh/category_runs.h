@@ -7,10 +7,12 @@
 // starts and the category of each run, and bands of consecutive identical
 // rows are noted (measuring then goes band by band), with the columns where
 // the rows of two neighbouring bands differ (so that an element spans the
-// bands that differ only outside it as one), and which 16 x 16 blocks of
-// pixels have one category (so that a large element inside one category is
+// bands that differ only outside it as one) and in which of 64 strips of
+// columns they differ (so that an element passes over the bands that differ
+// in other strips with one test each), and which 16 x 16 blocks of pixels
+// have one category (so that a large element inside one category is
 // recognised at once). Building costs one pass over the runs; memory is 8
-// bytes per run, 16 per row, 16 per band, 8 per change between bands and 16
+// bytes per run, 20 per row, 24 per band, 8 per change between bands and 16
 // per block (a 150 x 150 image with 8 grains has a few hundred runs; a
 // 5000 x 5000 image 1.6 MB of blocks). category(i, j) is a binary search in
 // row j; runs_starting_in(j, a, b) lists the run starts in [a, b) in order.
@@ -71,6 +73,7 @@ public:
     for (std::size_t j = 1; j < ny; ++j)
       if (group_first_[j] == j) note_changes(j - 1, j);
     band_starts_.push_back(Band_start{std::uint32_t(ny), 0, 0, std::uint32_t(changes_.size())}); // sentinel
+    build_strips();
     build_blocks();
   }
 
@@ -121,15 +124,20 @@ public:
   /// Calls f(j) for each row j in (j_first, j_end), in order, whose pixels in
   /// columns [i0, i1] are not those of row j - 1, until f returns false:
   /// where an element spanning those columns meets new pixels (bands of
-  /// identical rows that differ only elsewhere count as one). Costs a few
-  /// comparisons per band.
+  /// identical rows that differ only elsewhere count as one). Costs one test
+  /// per band start in the rows, and a binary search in those that differ
+  /// within the columns' strips.
   /// Precondition: j_end <= height(), i0 <= i1.
   template <class F>
   void for_each_change(std::size_t j_first, std::size_t j_end, std::size_t i0, std::size_t i1, F&& f) const {
     PHASEMESH_precondition(j_end <= height() && i0 <= i1);
-    const Band_start* b = std::upper_bound(band_starts_.data(), band_starts_.data() + band_starts_.size() - 1, j_first,
-                                           [](std::size_t j, const Band_start& x) { return j < x.row; });
-    for (; b->row < j_end; ++b) {
+    if (j_end <= j_first + 1) return; // no row strictly between
+    const Band_start* starts = band_starts_.data();
+    const std::size_t k_first = band_after_[j_first], k_end = band_after_[j_end - 1];
+    const std::uint64_t strips = strip_mask(i0, i1);
+    for (std::size_t k = k_first; k < k_end; ++k) {
+      if (!(band_strips_[k] & strips)) continue; // no change in the columns' strips
+      const Band_start* b = starts + k;
       if (b->last < i0 || b->first > i1) continue; // every change lies outside the columns
       const Change* first = changes_.data() + b->changes;
       const Change* last = changes_.data() + (b + 1)->changes;
@@ -226,6 +234,32 @@ private:
     return true;
   }
 
+  // For each row j, the first band start below j (band_after_), and the
+  // strips of columns (strip_width_ columns each, at most 64 of them)
+  // that hold the changes of each band start, as bits: for_each_change
+  // passes over the band starts whose changes lie in other strips with one
+  // test each.
+  void build_strips() {
+    band_after_.resize(height());
+    for (std::size_t j = 0, k = 0; j < height(); ++j) {
+      while (band_starts_[k].row <= j) ++k; // the sentinel's row is height()
+      band_after_[j] = std::uint32_t(k);
+    }
+    strip_width_ = (std::max<std::size_t>)(1, (width() + 63) / 64);
+    band_strips_.assign(band_starts_.size(), 0);
+    for (std::size_t k = 0; k + 1 < band_starts_.size(); ++k)
+      for (std::uint32_t c = band_starts_[k].changes; c < band_starts_[k + 1].changes; ++c)
+        band_strips_[k] |= strip_mask(changes_[c].first, changes_[c].last);
+  }
+
+  // The bits of the strips that hold columns [i0, i1].
+  std::uint64_t strip_mask(std::size_t i0, std::size_t i1) const {
+    const std::size_t s0 = (std::min<std::size_t>)(63, i0 / strip_width_);
+    const std::size_t s1 = (std::min<std::size_t>)(63, i1 / strip_width_);
+    const std::uint64_t up_to_s1 = s1 == 63 ? ~std::uint64_t(0) : (std::uint64_t(1) << (s1 + 1)) - 1;
+    return up_to_s1 & ~((std::uint64_t(1) << s0) - 1);
+  }
+
   // Columns [first, last] where two consecutive rows differ.
   struct Change {
     std::uint32_t first, last;
@@ -276,6 +310,9 @@ private:
   std::vector<std::uint32_t> group_first_, group_end_;
   std::vector<Band_start> band_starts_; // and a sentinel at row height()
   std::vector<Change> changes_;
+  std::vector<std::uint32_t> band_after_;   // per row: the first band start above it
+  std::vector<std::uint64_t> band_strips_; // per band start, and 0 for the sentinel
+  std::size_t strip_width_ = 1;
   std::size_t bx_ = 0, by_ = 0;
   std::vector<Category> block_category_;
   std::vector<std::uint32_t> mixed_sum_, left_sum_, below_sum_;
