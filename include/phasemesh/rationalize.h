@@ -49,6 +49,8 @@
 #include <phasemesh/internal/local_change.h>
 #include <phasemesh/split_quads.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace phasemesh {
@@ -94,7 +96,7 @@ public:
     return mover_.movable(from) && mover_.can_move_to(from, mesh_.point(to));
   }
 
-  std::vector<Vertex> corners(Face f) const { return face_vertices(mesh_, f); }
+  Polygon_of<Vertex> corners(Face f) const { return face_vertices(mesh_, f); }
 
   double angle_deg(const Point& prev, const Point& c, const Point& next) const {
     const double ux = difference_to_double<Kernel, 0>(prev, c), uy = difference_to_double<Kernel, 1>(prev, c);
@@ -103,8 +105,8 @@ public:
     return std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
   }
 
-  std::vector<double> angles(const std::vector<Vertex>& n) const {
-    std::vector<double> a;
+  Polygon_of<double> angles(const Polygon_of<Vertex>& n) const {
+    Polygon_of<double> a;
     for (std::size_t k = 0; k < n.size(); ++k)
       a.push_back(angle_deg(mesh_.point(n[(k + n.size() - 1) % n.size()]), mesh_.point(n[k]), mesh_.point(n[(k + 1) % n.size()])));
     return a;
@@ -118,7 +120,7 @@ public:
     return Kernel().construct_point_2_object()(x, y);
   }
 
-  void add_merge(std::vector<Change>& out, const std::vector<std::pair<Vertex, Vertex>>& merges) const {
+  void add_merge(std::vector<Change>& out, const Merges<Mesh>& merges) const {
     for (const auto& [from, to] : merges)
       if (!can_merge(from, to)) return;
     out.push_back(merge_change(mesh_, merges));
@@ -128,9 +130,9 @@ public:
     std::vector<Change> out;
     const auto n = corners(f);
     if (n.size() != 4) return out;
-    std::vector<std::pair<double, std::size_t>> L;
+    std::array<std::pair<double, std::size_t>, 4> L;
     for (std::size_t k = 0; k < 4; ++k)
-      L.push_back({std::sqrt(squared_distance_to_double(mesh_.point(n[k]), mesh_.point(n[(k + 1) % 4]), Kernel())), k});
+      L[k] = {std::sqrt(squared_distance_to_double(mesh_.point(n[k]), mesh_.point(n[(k + 1) % 4]), Kernel())), k};
     std::sort(L.begin(), L.end());
     const std::size_t s0 = L[0].second, s1 = L[1].second;
     auto ends = [&](std::size_t k) { return std::make_pair(n[k], n[(k + 1) % 4]); };
@@ -170,7 +172,7 @@ public:
   /// Replaces f and g (and, if the anchor moves, the other elements at the
   /// anchor) by `pieces`.
   Change replacement(Face f, std::optional<Face> g, Vertex anchor, std::optional<Point> moved_to,
-                     std::vector<std::vector<Vertex>> pieces) const {
+                     std::vector<Polygon_of<Vertex>> pieces) const {
     Change c;
     c.remove = {f};
     if (g) c.remove.push_back(*g);
@@ -211,10 +213,10 @@ public:
           const Face g = mesh_.face(across);
           const auto gn = face_vertices(mesh_, g);
           // g's corners after s1 (in g, s2 -> s1 is an edge): the far nodes.
-          std::vector<Vertex> far;
+          Polygon_of<Vertex> far;
           std::size_t at = std::size_t(std::find(gn.begin(), gn.end(), s1) - gn.begin());
           for (std::size_t k = 1; k + 1 < gn.size(); ++k) far.push_back(gn[(at + k) % gn.size()]);
-          std::vector<std::vector<std::vector<Vertex>>> cuts;
+          std::vector<std::vector<Polygon_of<Vertex>>> cuts;
           if (far.size() == 1) {
             cuts = {{{anchor, s1, far[0]}, {anchor, far[0], s2}}};
           } else if (far.size() == 2) {

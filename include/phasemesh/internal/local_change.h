@@ -18,6 +18,8 @@
 
 #include <CGAL/boost/graph/Euler_operations.h>
 
+#include <boost/container/small_vector.hpp>
+
 #include <algorithm>
 #include <map>
 #include <optional>
@@ -26,34 +28,45 @@
 namespace phasemesh {
 namespace internal {
 
+/// A polygon's nodes or corners, in place up to four (a skeleton's elements),
+/// so that building and measuring a candidate allocates little.
+template <class T>
+using Polygon_of = boost::container::small_vector<T, 4>;
+
 template <class Mesh>
 struct Local_change {
   using Vertex = typename Mesh::Vertex_index;
   using Face = typename Mesh::Face_index;
   std::vector<Face> remove;
-  std::vector<std::vector<Vertex>> add;
+  std::vector<Polygon_of<Vertex>> add;
   std::vector<std::pair<Vertex, typename Mesh::Point>> moves;
   std::vector<Vertex> dropped; ///< nodes merged away: no added polygon uses them
 };
 
 template <class Mesh>
-std::vector<typename Mesh::Vertex_index> face_vertices(const Mesh& mesh, typename Mesh::Face_index f) {
-  std::vector<typename Mesh::Vertex_index> v;
-  v.reserve(4); // one allocation for a skeleton's elements, not three
+Polygon_of<typename Mesh::Vertex_index> face_vertices(const Mesh& mesh, typename Mesh::Face_index f) {
+  Polygon_of<typename Mesh::Vertex_index> v;
   for (auto x : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) v.push_back(x);
   return v;
 }
+
+/// (from, to) node pairs to merge, in place up to two (Rationalize's most).
+template <class Mesh>
+using Merges = boost::container::small_vector<std::pair<typename Mesh::Vertex_index, typename Mesh::Vertex_index>, 2>;
 
 /// The change that merges each `from` node into its `to` node: every element
 /// at a merged node is replaced by its polygon with the node renamed, repeated
 /// nodes dropped, and polygons of fewer than three nodes dropped.
 template <class Mesh>
-Local_change<Mesh> merge_change(const Mesh& mesh,
-                                const std::vector<std::pair<typename Mesh::Vertex_index, typename Mesh::Vertex_index>>& merges) {
+Local_change<Mesh> merge_change(const Mesh& mesh, const Merges<Mesh>& merges) {
   using Vertex = typename Mesh::Vertex_index;
   Local_change<Mesh> c;
-  std::map<Vertex, Vertex> rename;
-  for (const auto& [from, to] : merges) rename[from] = to;
+  // The node v becomes (the last merge of v wins).
+  auto renamed = [&](Vertex v) {
+    for (auto m = merges.rbegin(); m != merges.rend(); ++m)
+      if (m->first == v) return m->second;
+    return v;
+  };
   for (const auto& [from, to] : merges) {
     c.dropped.push_back(from);
     for (auto h : CGAL::halfedges_around_target(mesh.halfedge(from), mesh))
@@ -61,10 +74,9 @@ Local_change<Mesh> merge_change(const Mesh& mesh,
         c.remove.push_back(mesh.face(h));
   }
   for (auto f : c.remove) {
-    std::vector<Vertex> polygon;
+    Polygon_of<Vertex> polygon;
     for (Vertex v : face_vertices(mesh, f)) {
-      const auto r = rename.find(v);
-      const Vertex w = r == rename.end() ? v : r->second;
+      const Vertex w = renamed(v);
       if (polygon.empty() || polygon.back() != w) polygon.push_back(w);
     }
     while (polygon.size() > 1 && polygon.front() == polygon.back()) polygon.pop_back();
@@ -95,16 +107,18 @@ Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_c
   }
   double before = 0;
   for (auto f : c.remove) before += mover.energy(mover.measure(f));
-  std::map<typename Mesh::Vertex_index, typename Mesh::Point> moved(c.moves.begin(), c.moves.end());
-  std::vector<std::vector<typename Mesh::Point>> corners;
-  std::vector<typename Mover::Measure> shapes;
+  // Where v is with the moves applied (the first move of v counts).
+  auto point_of = [&](typename Mesh::Vertex_index v) -> const typename Mesh::Point& {
+    for (const auto& [w, p] : c.moves)
+      if (w == v) return p;
+    return mesh.point(v);
+  };
+  boost::container::small_vector<Polygon_of<typename Mesh::Point>, 8> corners;
+  boost::container::small_vector<typename Mover::Measure, 8> shapes;
   double lower = 0;
   for (const auto& polygon : c.add) {
-    std::vector<typename Mesh::Point> p;
-    for (auto v : polygon) {
-      const auto m = moved.find(v);
-      p.push_back(m == moved.end() ? mesh.point(v) : m->second);
-    }
+    Polygon_of<typename Mesh::Point> p;
+    for (auto v : polygon) p.push_back(point_of(v));
     shapes.push_back(mover.measure_polygon_shape(p));
     if (shapes.back().illegal) {
       change.legal = false;
@@ -153,7 +167,7 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
     Mobility mobility;
   };
   std::map<Vertex, Node> nodes;
-  std::vector<std::vector<Vertex>> saved;
+  std::vector<Polygon_of<Vertex>> saved;
   for (Face f : c.remove) {
     saved.push_back(face_vertices(mesh, f));
     for (Vertex v : saved.back()) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v)};
@@ -177,9 +191,9 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
   };
   // The first corner of each added face (in the order of its polygon).
   std::vector<Vertex> first_corner;
-  auto add_all = [&](const std::vector<std::vector<Vertex>>& polygons, std::vector<Face>& added) {
+  auto add_all = [&](const std::vector<Polygon_of<Vertex>>& polygons, std::vector<Face>& added) {
     for (const auto& polygon : polygons) {
-      std::vector<Vertex> live;
+      Polygon_of<Vertex> live;
       for (Vertex v : polygon) live.push_back(alive(v));
       const Face f = mesh.add_face(live);
       if (f == Mesh::null_face()) return false;

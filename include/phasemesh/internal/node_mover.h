@@ -36,6 +36,8 @@
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/number_utils.h>
 
+#include <boost/container/small_vector.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -57,6 +59,10 @@ public:
   using Point = typename Mesh::Point;
   using FT = typename GeomTraits::FT;
   using Moves = std::vector<std::pair<Vertex, Point>>;
+  /// The elements or the neighbours around a node: in place up to 8 (a
+  /// skeleton's nodes rarely have more), so that a trial allocates nothing.
+  using Faces = boost::container::small_vector<Face, 8>;
+  using Vertices = boost::container::small_vector<Vertex, 8>;
 
   struct Measure {
     bool valid = false;
@@ -98,9 +104,8 @@ public:
     return (can_move_x(m) || p.x() == here.x()) && (can_move_y(m) || p.y() == here.y());
   }
 
-  std::vector<Face> faces_around(Vertex v) const {
-    std::vector<Face> faces;
-    faces.reserve(8);
+  Faces faces_around(Vertex v) const {
+    Faces faces;
     for (auto h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_))
       if (!mesh_.is_border(h)) faces.push_back(mesh_.face(h));
     return faces;
@@ -116,7 +121,7 @@ public:
     // every read.
     using ET = Exact_value_type<FT>;
     ET x(0), y(0);
-    const std::vector<Vertex> around = neighbours(v);
+    const Vertices around = neighbours(v);
     for (Vertex n : around) {
       const auto& e = exact_point(mesh_.point(n));
       x += e.x();
@@ -135,9 +140,8 @@ public:
     return gt_.construct_point_2_object()(can_move_x(m) ? FT(x) : here.x(), can_move_y(m) ? FT(y) : here.y());
   }
 
-  std::vector<Vertex> neighbours(Vertex v) const {
-    std::vector<Vertex> n;
-    n.reserve(8);
+  Vertices neighbours(Vertex v) const {
+    Vertices n;
     for (auto h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_)) n.push_back(mesh_.source(h));
     return n;
   }
@@ -171,7 +175,7 @@ public:
 
   /// Measures `moves` without keeping them.
   Trial_change evaluate(const Moves& moves) {
-    std::vector<Face> faces;
+    Faces faces;
     for (const auto& [v, p] : moves)
       for (Face f : faces_around(v))
         if (std::find(faces.begin(), faces.end(), f) == faces.end()) faces.push_back(f);
@@ -182,7 +186,7 @@ public:
     // computed them: the same corners give the same numbers.
     const bool stays = std::all_of(moves.begin(), moves.end(),
                                    [&](const auto& move) { return move.second == mesh_.point(move.first); });
-    std::vector<Point> old;
+    boost::container::small_vector<Point, 2> old;
     for (const auto& [v, p] : moves) {
       old.push_back(mesh_.point(v));
       mesh_.point(v) = p;
@@ -294,22 +298,26 @@ public:
     return result;
   }
 
-  /// The measure of a polygon that is not (yet) an element.
-  Measure measure_polygon(const std::vector<Point>& corners) const {
+  /// The measure of a polygon that is not (yet) an element (`corners`: a
+  /// contiguous container of its points, counter-clockwise).
+  template <class Corners>
+  Measure measure_polygon(const Corners& corners) const {
     Measure m = measure_polygon_shape(corners);
     complete_polygon_measure(m, corners);
     return m;
   }
   /// The part of measure_polygon that needs no areas: legality and the shape
   /// energy (complete_polygon_measure adds the homogeneity).
-  Measure measure_polygon_shape(const std::vector<Point>& corners) const {
+  template <class Corners>
+  Measure measure_polygon_shape(const Corners& corners) const {
     Measure m;
     m.valid = true;
     m.illegal = is_illegal_polygon(corners.data(), corners.size(), gt_);
     if (!m.illegal && needs_shape()) m.shape = shape_energy(corners.data(), corners.size(), gt_);
     return m;
   }
-  void complete_polygon_measure(Measure& m, const std::vector<Point>& corners) const {
+  template <class Corners>
+  void complete_polygon_measure(Measure& m, const Corners& corners) const {
     if (m.illegal || !needs_homogeneity()) return;
     const auto h = measured_homogeneity(corners.data(), corners.size(), runs_, gt_);
     m.homogeneity = h.homogeneity;
@@ -409,7 +417,7 @@ private:
   // (the boundary of (a, p', b) less (a, p, b) is theirs); so the dominant
   // category gains at most the positively oriented ones, P, and
   // H' <= (H A + P) / A'. The shape energies are the ones compute() finds.
-  std::optional<double> energy_after_lower_bound(const std::vector<Face>& faces, Vertex v, const Point& from) const {
+  std::optional<double> energy_after_lower_bound(const Faces& faces, Vertex v, const Point& from) const {
     const double a = criterion_.alpha;
     const auto [px, py] = corner_coordinates<double>(from, gt_);
     const auto [qx, qy] = corner_coordinates<double>(mesh_.point(v), gt_);
@@ -417,21 +425,22 @@ private:
     for (Face f : faces) {
       const Measure& before = cache_[std::size_t(f)];
       if (!before.valid || before.illegal) return std::nullopt;
-      const auto e = element_points(f, mesh_, mesh_.points());
-      if (e.size > 4 || is_illegal_polygon(e.point.data(), e.size, gt_)) return std::nullopt;
+      // One walk around f: its corners, their doubles, and where v is.
+      Point corner[4];
       double x[4], y[4];
-      std::size_t at = e.size;
-      std::size_t k = 0;
+      std::size_t n = 0, at = 4;
       for (auto w : CGAL::vertices_around_face(mesh_.halfedge(f), mesh_)) {
-        std::tie(x[k], y[k]) = corner_coordinates<double>(mesh_.point(w), gt_);
-        if (w == v) at = k;
-        ++k;
+        if (n == 4) return std::nullopt;
+        corner[n] = mesh_.point(w);
+        std::tie(x[n], y[n]) = corner_coordinates<double>(corner[n], gt_);
+        if (w == v) at = n;
+        ++n;
       }
-      if (at == e.size) return std::nullopt;
+      if (at == 4 || is_illegal_polygon(corner, n, gt_)) return std::nullopt;
       auto twice_area = [&] {
         double sum = 0;
-        for (std::size_t i = 0; i < e.size; ++i) {
-          const std::size_t j = i + 1 == e.size ? 0 : i + 1;
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::size_t j = i + 1 == n ? 0 : i + 1;
           sum += x[i] * y[j] - x[j] * y[i];
         }
         return sum;
@@ -443,14 +452,14 @@ private:
       const double area_before = twice_area() / 2;
       x[at] = qx_here;
       y[at] = qy_here;
-      const std::size_t prev = at == 0 ? e.size - 1 : at - 1, next = at + 1 == e.size ? 0 : at + 1;
+      const std::size_t prev = at == 0 ? n - 1 : at - 1, next = at + 1 == n ? 0 : at + 1;
       auto positive = [](double x0, double y0, double x1, double y1, double x2, double y2) {
         return (std::max)(0.0, ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) / 2);
       };
       const double gained = positive(x[prev], y[prev], qx, qy, px, py) + positive(qx, qy, x[next], y[next], px, py);
       if (!(area_after > 0) || !(area_before > 0)) return std::nullopt;
       const double h = (std::min)(1.0, (before.homogeneity * area_before + gained) / area_after + 1e-9);
-      lower += a * (1 - h) + (1 - a) * shape_energy(e.point.data(), e.size, gt_);
+      lower += a * (1 - h) + (1 - a) * shape_energy(corner, n, gt_);
     }
     return lower;
   }
@@ -511,6 +520,7 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
   // At T = 0 Average Energy only asks whether deltaE < 0: a move proven
   // refused by a bound need not be measured (the same decisions).
   mover.bound_refusals(temperature == 0);
+  std::vector<Trial_change> changes; // one node's, kept to reuse its memory
   for (std::size_t iteration = 0; iteration < control.cap(); ++iteration) {
     if (iteration == 0 || targets.kind == Node_targets::Kind::heterogeneous_elements) nodes = mover.targets(targets);
     random.shuffle(nodes);
@@ -526,7 +536,7 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
       }
       const auto candidates = trials(v);
       if (candidates.empty()) continue;
-      std::vector<Trial_change> changes;
+      changes.clear();
       for (const auto& moves : candidates) changes.push_back(mover.evaluate(moves));
       ++report.moves_tried;
       std::optional<std::size_t> choice = choose_change(mover.criterion(), changes);
