@@ -310,10 +310,12 @@ TEMPLATE_TEST_CASE("the modifiers' measured homogeneity answers as the exact one
 TEST_CASE("Category_runs::uniform_box, the row bands and for_each_change agree with the pixels", "[areas][runs]") {
   // Images of random rectangles (large uniform areas, so that the 16 x 16
   // block tables answer often) and random boxes, against a pixel-by-pixel check.
+  // The last image is 128 wide: two columns per strip of for_each_change, and
+  // boxes that reach its 64th strip.
   std::mt19937 random(16u);
   std::size_t uniform = 0, by_blocks = 0, tested = 0, changes = 0, merged = 0;
-  for (int image_number = 0; image_number < 12; ++image_number) {
-    const std::size_t nx = 20 + random() % 90, ny = 20 + random() % 90;
+  for (int image_number = 0; image_number < 13; ++image_number) {
+    const std::size_t nx = image_number == 12 ? 128 : 20 + random() % 90, ny = 20 + random() % 90;
     std::vector<Label_image::Category> categories(nx * ny, 0);
     for (int r = 0; r < 6; ++r) {
       const std::size_t x0 = random() % nx, y0 = random() % ny;
@@ -381,7 +383,7 @@ TEST_CASE("Category_runs::uniform_box, the row bands and for_each_change agree w
       }
     }
   }
-  CHECK(tested == 6000);
+  CHECK(tested == 6500);
   CHECK(uniform > 1000);
   CHECK(by_blocks > 300);
   CHECK(changes > 1000);
