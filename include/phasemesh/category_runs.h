@@ -234,11 +234,11 @@ private:
     return true;
   }
 
-  // For each row j, the first band start below j (band_after_), and the
-  // strips of columns (strip_width_ columns each, at most 64 of them)
-  // that hold the changes of each band start, as bits: for_each_change
-  // passes over the band starts whose changes lie in other strips with one
-  // test each.
+  // For each row j, the first band start above j (band_after_: the index of
+  // the first with a row > j), and the strips of columns (strip_width_
+  // columns each, at most 64 of them) that hold the changes of each band
+  // start, as bits: for_each_change passes over the band starts whose
+  // changes lie in other strips with one test each.
   void build_strips() {
     band_after_.resize(height());
     for (std::size_t j = 0, k = 0; j < height(); ++j) {
