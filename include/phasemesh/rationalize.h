@@ -294,12 +294,12 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         std::vector<Trial_change> changes;
         std::vector<std::vector<typename decltype(mover)::Measure>> measures(candidates.size());
         // A candidate must go below `beat` to be chosen: the best so far, and
-        // 0 if the criterion needs a decrease (ties keep the first).
+        // 0 if the criterion needs a decrease (ties keep the first). Never
+        // under the Limited criteria, whose choice needs every measure.
         std::optional<double> beat;
         if (!criterion.limited() && criterion.needs_decrease()) beat = 0.0;
         for (std::size_t k = 0; k < candidates.size(); ++k) {
-          changes.push_back(internal::evaluate_local_change(mover, mesh, candidates[k], &measures[k],
-                                                            criterion.limited() ? std::nullopt : beat));
+          changes.push_back(internal::evaluate_local_change(mover, mesh, candidates[k], &measures[k], beat));
           const Trial_change& last = changes.back();
           if (!criterion.limited() && last.legal && std::isfinite(last.delta_energy) && (!beat || last.delta_energy < *beat))
             beat = last.delta_energy;
