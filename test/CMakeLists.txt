@@ -13,7 +13,8 @@ add_executable(phasemesh_tests
   test_node_movers.cpp
   test_topology.cpp
   test_auto.cpp
-  test_reliability.cpp)
+  test_reliability.cpp
+  test_mesh_image.cpp)
 target_link_libraries(phasemesh_tests PRIVATE phasemesh::io phasemesh::relax Catch2::Catch2WithMain)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(phasemesh_tests PRIVATE -Wall -Wextra)

@@ -5,7 +5,9 @@
 #define PHASEMESH_TEST_SUPPORT_H
 
 #include <phasemesh/io/read_image.h>
+#include <phasemesh/internal/property_maps.h>
 #include <phasemesh/label_image.h>
+#include <phasemesh/skeleton.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -18,6 +20,8 @@
 #include <cmath>
 #include <cstddef>
 #include <fstream>
+#include <random>
+#include <sstream>
 #include <set>
 #include <string>
 #include <utility>
@@ -121,6 +125,64 @@ inline const std::vector<std::string>& reference_names() {
       "refine_2",   "refine_7",    "smooth",        "snaprefine_1",     "splitquads",
       "swapedges"};
   return names;
+}
+
+
+using Rng = std::mt19937;
+
+inline double uniform(Rng& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+inline std::size_t pick(Rng& rng, std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); }
+
+/// A random label image: 1 to 5 categories as discs and rectangles on a
+/// background, sometimes a degenerate one (1 x 1, 1 x N, single-pixel checks).
+inline phasemesh::Label_image random_image(Rng& rng, std::string& what) {
+  const std::size_t kind = pick(rng, 10);
+  std::size_t w = 4 + pick(rng, 60), h = 4 + pick(rng, 60);
+  if (kind == 0) w = h = 1;
+  if (kind == 1) (pick(rng, 2) ? w : h) = 1;
+  std::vector<phasemesh::Label_image::Category> c(w * h, 0);
+  const std::size_t categories = 1 + pick(rng, 5);
+  if (kind == 2) {
+    for (std::size_t j = 0; j < h; ++j)
+      for (std::size_t i = 0; i < w; ++i) c[j * w + i] = (i + j) % 2;
+  } else {
+    for (std::size_t s = 0, shapes = pick(rng, 6); s < shapes && categories > 1; ++s) {
+      const double cx = uniform(rng, 0, double(w)), cy = uniform(rng, 0, double(h));
+      const double r = uniform(rng, 0.5, double(std::max(w, h)) / 2);
+      const auto cat = phasemesh::Label_image::Category(1 + pick(rng, categories - 1));
+      const bool disc = pick(rng, 2);
+      for (std::size_t j = 0; j < h; ++j)
+        for (std::size_t i = 0; i < w; ++i) {
+          const double dx = double(i) + 0.5 - cx, dy = double(j) + 0.5 - cy;
+          if (disc ? dx * dx + dy * dy < r * r : std::abs(dx) < r && std::abs(dy) < r / 2) c[j * w + i] = cat;
+        }
+    }
+  }
+  phasemesh::Label_image image(w, h, std::move(c));
+  if (pick(rng, 3) == 0) image.set_physical_size(uniform(rng, 0.1, 100), uniform(rng, 0.1, 100));
+  std::ostringstream s;
+  s << w << "x" << h << " pixels (kind " << kind << ", physical " << image.physical_width() << " x "
+    << image.physical_height() << ")";
+  what = s.str();
+  return image;
+}
+
+/// Everything a modifier may change: points, faces, pinned flags, mobility.
+template <class Mesh>
+std::string fingerprint(const Mesh& mesh) {
+  std::ostringstream s;
+  s.precision(17);
+  using Vertex = typename Mesh::Vertex_index;
+  const auto pinned = phasemesh::internal::find_property_map<Vertex, bool>(mesh, "v:pinned");
+  const auto mobility = phasemesh::internal::find_property_map<Vertex, phasemesh::Mobility>(mesh, "v:mobility");
+  for (auto v : mesh.vertices())
+    s << CGAL::to_double(mesh.point(v).x()) << ' ' << CGAL::to_double(mesh.point(v).y()) << ' '
+      << (pinned ? int(get(*pinned, v)) : -1) << ' ' << (mobility ? int(get(*mobility, v)) : -1) << ';';
+  for (auto f : mesh.faces()) {
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) s << std::size_t(v) << ',';
+    s << '|';
+  }
+  return s.str();
 }
 
 } // namespace phasemesh_test

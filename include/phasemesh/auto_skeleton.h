@@ -76,6 +76,7 @@
 #include <phasemesh/refine.h>
 #include <phasemesh/skeleton_statistics.h>
 #include <phasemesh/smooth.h>
+#include <phasemesh/units.h>
 
 #include <chrono>
 #include <cmath>
@@ -88,9 +89,6 @@
 #include <vector>
 
 namespace phasemesh {
-
-/// The units of maxscale and minscale (OOF2's Units).
-enum class Units { pixel, physical, fractional };
 
 /// The parameters of the steps of auto_skeleton; the defaults are OOF2 2.3's.
 struct Auto_steps {
@@ -155,18 +153,6 @@ struct Auto_skeleton_report {
   std::vector<Auto_step> steps;
   double seconds = 0; ///< the sum of the steps' times
 };
-
-/// The extent of `domain` in `units` along x and y, and the size of a pixel
-/// (the smaller side) in those units.
-struct Domain_extent {
-  double x, y, pixel;
-};
-
-inline Domain_extent extent_in(const Domain& domain, Units units) {
-  const double x = units == Units::pixel ? double(domain.pixels_x) : units == Units::physical ? domain.width : 1.0;
-  const double y = units == Units::pixel ? double(domain.pixels_y) : units == Units::physical ? domain.height : 1.0;
-  return {x, y, std::min(x / double(domain.pixels_x), y / double(domain.pixels_y))};
-}
 
 /// The grid and the number of refinements auto_skeleton uses (section 2.2).
 struct Auto_grid {

@@ -42,3 +42,9 @@ PHASEMESH_add_named_parameter(minscale_t, minscale, minscale)
 PHASEMESH_add_named_parameter(threshold_t, threshold, threshold)
 PHASEMESH_add_named_parameter(units_t, units, units)
 PHASEMESH_add_named_parameter(auto_steps_t, auto_steps, auto_steps)
+
+// The image mesh (phasemesh/mesh_image.h); units as above
+PHASEMESH_add_named_parameter(homogeneity_t, homogeneity, homogeneity)
+PHASEMESH_add_named_parameter(min_angle_t, min_angle, min_angle)
+PHASEMESH_add_named_parameter(max_size_t, max_size, max_size)
+PHASEMESH_add_named_parameter(quads_t, quads, quads)

@@ -1,0 +1,318 @@
+// phasemesh/internal/mesh_image/pixel_boundaries.h -- the first two stages of
+// mesh_image (phasemesh/mesh_image.h): the label grid cleaned of small
+// components under an area budget, and its phase boundaries traced into
+// chains of pixel corners.
+//
+// Labels: one category per pixel, row j from the bottom (Category_runs'
+// rows), stored densely.
+//
+// Cleaning (`remove_small_components`): the 4-connected components of equal
+// category; a component is given to the neighbouring component with which it
+// shares the longest boundary, cheapest first, where the price of a
+// component is its area over the number of corners of its boundary (the
+// nodes it costs), as long as the price is at most `max_price` and the areas
+// given away add up to at most `budget` pixels. The pixels that change
+// category are the ones the mesh will get wrong, and the count returned is
+// exact (a pixel given away twice and back again counts once, or not at all).
+//
+// Tracing (`trace_boundaries`): every pixel edge between two categories and
+// every edge of the image's border is a boundary edge. A pixel corner where
+// the boundary does not pass straight through (a turn, a junction of three
+// or four edges, an image corner) is a node of the chains; a straight run of
+// edges between two such corners is one segment. A chain goes from junction
+// to junction (a corner of degree 3 or 4, or an image corner); a closed loop
+// with no junction is a chain that ends where it starts.
+#ifndef PHASEMESH_INTERNAL_MESH_IMAGE_PIXEL_BOUNDARIES_H
+#define PHASEMESH_INTERNAL_MESH_IMAGE_PIXEL_BOUNDARIES_H
+
+#include <phasemesh/category_runs.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <queue>
+#include <utility>
+#include <vector>
+
+namespace phasemesh {
+namespace internal {
+namespace mesh_image {
+
+/// Pixel categories, dense, row j from the bottom.
+struct Label_grid {
+  std::size_t width = 0, height = 0;
+  std::vector<std::uint32_t> label;
+
+  std::uint32_t operator()(std::size_t i, std::size_t j) const { return label[j * width + i]; }
+};
+
+inline Label_grid label_grid(const Category_runs& runs) {
+  Label_grid g;
+  g.width = runs.width();
+  g.height = runs.height();
+  g.label.resize(g.width * g.height);
+  for (std::size_t j = 0; j < g.height; ++j) {
+    const auto row = runs.row(j);
+    for (const auto* r = row.first; r != row.second; ++r) {
+      const std::size_t end = r + 1 != row.second ? r[1].start : g.width;
+      std::fill(g.label.begin() + std::ptrdiff_t(j * g.width + r->start),
+                g.label.begin() + std::ptrdiff_t(j * g.width + end), r->category);
+    }
+  }
+  return g;
+}
+
+namespace detail {
+
+inline std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t a) {
+  while (parent[a] != a) {
+    parent[a] = parent[parent[a]];
+    a = parent[a];
+  }
+  return a;
+}
+
+} // namespace detail
+
+/// Gives the small components of `grid` to their neighbours (see the file
+/// comment); returns the number of pixels whose category changed.
+inline std::size_t remove_small_components(Label_grid& grid, double budget, double max_price) {
+  const std::size_t w = grid.width, h = grid.height, n = w * h;
+  if (n == 0 || budget < 1) return 0;
+  // Components, by union-find over the pixels.
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  for (std::size_t j = 0; j < h; ++j)
+    for (std::size_t i = 0; i < w; ++i) {
+      const std::size_t p = j * w + i;
+      if (i > 0 && grid.label[p - 1] == grid.label[p]) {
+        const std::uint32_t a = detail::find_root(parent, std::uint32_t(p - 1)), b = detail::find_root(parent, std::uint32_t(p));
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+      if (j > 0 && grid.label[p - w] == grid.label[p]) {
+        const std::uint32_t a = detail::find_root(parent, std::uint32_t(p - w)), b = detail::find_root(parent, std::uint32_t(p));
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  std::vector<std::uint32_t> component(n), id_of_root(n, std::uint32_t(-1));
+  std::uint32_t count = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint32_t r = detail::find_root(parent, std::uint32_t(p));
+    if (id_of_root[r] == std::uint32_t(-1)) id_of_root[r] = count++;
+    component[p] = id_of_root[r];
+  }
+  std::vector<double> area(count, 0.0);
+  for (std::size_t p = 0; p < n; ++p) area[component[p]] += 1;
+  // Corners of each small component's boundary (turns), and its shared
+  // boundary lengths, only for the components that could be given away.
+  const double largest = std::min(budget, double(n) / 2);
+  std::vector<char> small(count, 0);
+  for (std::uint32_t c = 0; c < count; ++c) small[c] = area[c] <= largest;
+  std::vector<double> corners(count, 0.0);
+  auto comp = [&](long i, long j) -> std::uint32_t {
+    if (i < 0 || j < 0 || i >= long(w) || j >= long(h)) return std::uint32_t(-1);
+    return component[std::size_t(j) * w + std::size_t(i)];
+  };
+  // A pixel corner is a corner of component c's boundary where c holds one or
+  // three of the four pixels around it, or two diagonal ones.
+  for (long j = 0; j <= long(h); ++j)
+    for (long i = 0; i <= long(w); ++i) {
+      const std::uint32_t q[4] = {comp(i - 1, j - 1), comp(i, j - 1), comp(i, j), comp(i - 1, j)};
+      for (int k = 0; k < 4; ++k) {
+        const std::uint32_t c = q[k];
+        if (c == std::uint32_t(-1) || !small[c]) continue;
+        bool first = true;
+        for (int m = 0; m < k; ++m)
+          if (q[m] == c) first = false;
+        if (!first) continue;
+        int held = 0;
+        for (int m = 0; m < 4; ++m) held += q[m] == c;
+        const bool diagonal = held == 2 && q[(k + 2) % 4] == c;
+        if (held == 1 || held == 3 || diagonal) corners[c] += diagonal ? 2 : 1;
+      }
+    }
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> shared(count);
+  auto note = [&](std::uint32_t a, std::uint32_t b) {
+    if (a == b) return;
+    for (std::uint32_t x : {a, b}) {
+      const std::uint32_t y = x == a ? b : a;
+      if (!small[x]) continue;
+      auto& s = shared[x];
+      auto it = std::find_if(s.begin(), s.end(), [&](const auto& e) { return e.first == y; });
+      if (it == s.end()) s.emplace_back(y, 1.0);
+      else it->second += 1;
+    }
+  };
+  for (std::size_t j = 0; j < h; ++j)
+    for (std::size_t i = 0; i < w; ++i) {
+      const std::size_t p = j * w + i;
+      if (i > 0) note(component[p - 1], component[p]);
+      if (j > 0) note(component[p - w], component[p]);
+    }
+  // Cheapest first; a component that has absorbed others is priced again.
+  std::vector<std::uint32_t> owner(count);
+  std::iota(owner.begin(), owner.end(), 0u);
+  using Entry = std::pair<double, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  auto price = [&](std::uint32_t c) { return area[c] / std::max(4.0, corners[c]); };
+  for (std::uint32_t c = 0; c < count; ++c)
+    if (small[c] && price(c) <= max_price) queue.emplace(price(c), c);
+  double spent = 0;
+  while (!queue.empty()) {
+    const auto [p, c] = queue.top();
+    queue.pop();
+    if (detail::find_root(owner, c) != c || p != price(c)) continue;
+    if (spent + area[c] > budget) continue;
+    // The neighbour with the longest shared boundary (after earlier merges).
+    std::vector<std::pair<std::uint32_t, double>> merged;
+    for (const auto& [o, length] : shared[c]) {
+      const std::uint32_t r = detail::find_root(owner, o);
+      if (r == c) continue;
+      auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& e) { return e.first == r; });
+      if (it == merged.end()) merged.emplace_back(r, length);
+      else it->second += length;
+    }
+    if (merged.empty()) continue; // the whole image
+    const auto best = std::max_element(merged.begin(), merged.end(), [](const auto& a, const auto& b) {
+      return a.second < b.second || (a.second == b.second && a.first > b.first);
+    });
+    const std::uint32_t to = best->first;
+    owner[c] = to;
+    spent += area[c];
+    area[to] += area[c];
+    if (small[to]) {
+      for (const auto& e : merged)
+        if (e.first != to) shared[to].push_back(e);
+      corners[to] += std::max(0.0, corners[c] - 2);
+      if (price(to) <= max_price && area[to] <= largest) queue.emplace(price(to), to);
+    }
+  }
+  // New labels: each pixel takes the category of its component's owner.
+  std::vector<std::uint32_t> category(count);
+  for (std::size_t p = 0; p < n; ++p) category[component[p]] = grid.label[p];
+  std::size_t changed = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint32_t c = category[detail::find_root(owner, component[p])];
+    changed += c != grid.label[p];
+    grid.label[p] = c;
+  }
+  return changed;
+}
+
+/// A pixel corner (x = column, y = row from the bottom).
+struct Corner {
+  long x, y;
+  friend bool operator==(const Corner& a, const Corner& b) { return a.x == b.x && a.y == b.y; }
+  friend bool operator!=(const Corner& a, const Corner& b) { return !(a == b); }
+};
+
+/// The traced boundaries: nodes, and chains of node indices.
+struct Boundary_chains {
+  std::vector<Corner> nodes;
+  std::vector<char> junction;                 ///< per node
+  std::vector<std::vector<std::uint32_t>> chains; ///< closed: front() == back()
+};
+
+/// Traces the boundaries of `grid` (see the file comment).
+inline Boundary_chains trace_boundaries(const Label_grid& grid) {
+  const long w = long(grid.width), h = long(grid.height);
+  auto label = [&](long i, long j) -> std::uint32_t {
+    if (i < 0 || j < 0 || i >= w || j >= h) return std::uint32_t(-1);
+    return grid(std::size_t(i), std::size_t(j));
+  };
+  // Edges leaving corner (x, y): 0 east, 1 north, 2 west, 3 south.
+  auto edge = [&](long x, long y, int d) -> bool {
+    switch (d) {
+    case 0: return x < w && (y == 0 || y == h || label(x, y - 1) != label(x, y));
+    case 1: return y < h && (x == 0 || x == w || label(x - 1, y) != label(x, y));
+    case 2: return x > 0 && (y == 0 || y == h || label(x - 1, y - 1) != label(x - 1, y));
+    default: return y > 0 && (x == 0 || x == w || label(x - 1, y - 1) != label(x, y - 1));
+    }
+  };
+  const long dx[4] = {1, 0, -1, 0}, dy[4] = {0, 1, 0, -1};
+  auto degree = [&](long x, long y) {
+    int d = 0;
+    for (int k = 0; k < 4; ++k) d += edge(x, y, k);
+    return d;
+  };
+  auto is_junction = [&](long x, long y) {
+    return ((x == 0 || x == w) && (y == 0 || y == h)) || degree(x, y) != 2;
+  };
+  // Visited edges: horizontal edge from (x, y) east, vertical from (x, y) north.
+  std::vector<char> seen_h(std::size_t(w) * std::size_t(h + 1), 0), seen_v(std::size_t(w + 1) * std::size_t(h), 0);
+  auto seen = [&](long x, long y, int d) -> char& {
+    switch (d) {
+    case 0: return seen_h[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+    case 1: return seen_v[std::size_t(y) * std::size_t(w + 1) + std::size_t(x)];
+    case 2: return seen_h[std::size_t(y) * std::size_t(w) + std::size_t(x - 1)];
+    default: return seen_v[std::size_t(y - 1) * std::size_t(w + 1) + std::size_t(x)];
+    }
+  };
+  Boundary_chains b;
+  std::vector<std::uint32_t> junction_id; // by corner, only for junctions (sparse map below)
+  std::vector<std::pair<long long, std::uint32_t>> junction_index;
+  auto key = [&](long x, long y) { return (long long)y * (w + 1) + x; };
+  auto junction_node = [&](long x, long y) -> std::uint32_t {
+    const long long k = key(x, y);
+    auto it = std::lower_bound(junction_index.begin(), junction_index.end(), std::make_pair(k, std::uint32_t(0)));
+    return it->second;
+  };
+  for (long y = 0; y <= h; ++y)
+    for (long x = 0; x <= w; ++x)
+      if (degree(x, y) > 0 && is_junction(x, y)) {
+        junction_index.emplace_back(key(x, y), std::uint32_t(b.nodes.size()));
+        b.nodes.push_back({x, y});
+        b.junction.push_back(1);
+      }
+  auto walk = [&](long x, long y, int d, std::uint32_t first) {
+    std::vector<std::uint32_t> chain{first};
+    const Corner start{x, y};
+    for (;;) {
+      seen(x, y, d) = 1;
+      x += dx[d];
+      y += dy[d];
+      if (is_junction(x, y)) {
+        chain.push_back(junction_node(x, y));
+        break;
+      }
+      if (Corner{x, y} == start) {
+        chain.push_back(first);
+        break;
+      }
+      // The one other edge at this corner.
+      int next = -1;
+      for (int k = 0; k < 4; ++k)
+        if (k != (d + 2) % 4 && edge(x, y, k)) next = k;
+      if (next != d) { // a turn is a node
+        chain.push_back(std::uint32_t(b.nodes.size()));
+        b.nodes.push_back({x, y});
+        b.junction.push_back(0);
+      }
+      d = next;
+    }
+    b.chains.push_back(std::move(chain));
+  };
+  for (const auto& [k, id] : junction_index) {
+    const long x = long(k % (w + 1)), y = long(k / (w + 1));
+    for (int d = 0; d < 4; ++d)
+      if (edge(x, y, d) && !seen(x, y, d)) walk(x, y, d, id);
+  }
+  // Closed loops without a junction: start at their lowest-leftmost corner,
+  // which is a turn (east and north edges).
+  for (long y = 0; y < h; ++y)
+    for (long x = 0; x < w; ++x)
+      if (edge(x, y, 0) && !seen(x, y, 0) && edge(x, y, 1) && !seen(x, y, 1) && degree(x, y) == 2) {
+        const std::uint32_t first = std::uint32_t(b.nodes.size());
+        b.nodes.push_back({x, y});
+        b.junction.push_back(0);
+        walk(x, y, 0, first);
+      }
+  return b;
+}
+
+} // namespace mesh_image
+} // namespace internal
+} // namespace phasemesh
+
+#endif // PHASEMESH_INTERNAL_MESH_IMAGE_PIXEL_BOUNDARIES_H

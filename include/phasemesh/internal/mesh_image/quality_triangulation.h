@@ -1,0 +1,437 @@
+// phasemesh/internal/mesh_image/quality_triangulation.h -- the fourth stage of
+// mesh_image (phasemesh/mesh_image.h): a triangulation of the image's
+// rectangle whose edges include the simplified boundaries, with every angle
+// at least the floor and every edge at most the size bound, and as few
+// triangles as this stage knows how to make.
+//
+// 1. Delaunay refinement (CGAL Mesh_2): the boundary segments are the
+//    constraints of a constrained Delaunay triangulation, refined by
+//    refine_Delaunay_mesh_2 with the shape bound sin^2(floor + margin) and
+//    the size bound. Ruppert's refinement grades the triangles from the
+//    smallest boundary features outwards by itself.
+// 2. Coarsening: refinement inserts more points than a mesh of that quality
+//    needs. Each point it inserted (not a boundary node) is removed, in
+//    turn, when the constrained Delaunay triangulation of what is left still
+//    has all the triangles it touches within the angle floor and the size
+//    bound; otherwise it is put back. Points inserted on constrained
+//    segments (which refinement splits) are removed the same way, the
+//    segment made whole again.
+// Coordinates are pixels.
+#ifndef PHASEMESH_INTERNAL_MESH_IMAGE_QUALITY_TRIANGULATION_H
+#define PHASEMESH_INTERNAL_MESH_IMAGE_QUALITY_TRIANGULATION_H
+
+#include <phasemesh/internal/mesh_image/boundary_simplification.h>
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <set>
+#include <unordered_set>
+#include <vector>
+
+namespace phasemesh {
+namespace internal {
+namespace mesh_image {
+
+using Work_mesh = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_2>;
+
+/// What a node of the working mesh may do.
+enum class Node_kind : char {
+  free,        ///< an inserted point off the boundaries: moves and goes
+  on_boundary, ///< an inserted point on a boundary segment: goes along it
+  fixed        ///< a node of the simplified boundaries: stays
+};
+
+inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(a) << 32) | b;
+}
+
+/// The working mesh of the last stages: triangles (later quads too) in
+/// pixel coordinates, each node's kind (by vertex index), and the edges
+/// that are boundary segments (by their two vertex indices).
+struct Working_mesh {
+  Work_mesh mesh;
+  std::vector<Node_kind> kind;
+  std::unordered_set<std::uint64_t> constrained;
+  std::size_t quads_from_cells = 0, attempts = 0;
+  bool is_constrained(Work_mesh::Vertex_index a, Work_mesh::Vertex_index b) const {
+    return constrained.count(pair_key(std::uint32_t(a), std::uint32_t(b))) != 0;
+  }
+};
+
+struct Triangulation_options {
+  double min_angle_deg = 20;
+  double max_size = 0; ///< pixels; 0: none
+  bool coarsen = true;
+  double lattice = 0.95;   ///< lattice spacing / max_size
+  double clearance = 0.6;  ///< no lattice point nearer the boundaries (x spacing)
+  bool quads = true;       ///< fill the inside with a grid of square quads
+  double cell = 0.97;      ///< quad cell side / max_size
+  double cell_clearance = 0.5; ///< no cell nearer the boundaries (x max_size)
+  double feature_length = 0.5; ///< axis-parallel boundaries this long (x max_size) are grid lines
+  bool open_blocks = true;      ///< drop single cells and spurs
+  bool band_lattice = true;     ///< a triangular lattice between the cells and the boundaries
+  double ax = 1, ay = 1;        ///< a pixel's width and height in the mesh's coordinates
+};
+
+namespace detail {
+
+using Tk = CGAL::Exact_predicates_inexact_constructions_kernel;
+/// The info of a vertex: whether it is a node of the simplified boundaries
+/// (refinement's own points are value-initialised to false).
+struct Boundary_node_flag {
+  bool value = false;
+};
+using Tvb0 = CGAL::Triangulation_vertex_base_with_info_2<Boundary_node_flag, Tk>;
+using Tvb = CGAL::Delaunay_mesh_vertex_base_2<Tk, Tvb0>;
+using Tfb = CGAL::Delaunay_mesh_face_base_2<Tk>;
+using Ttds = CGAL::Triangulation_data_structure_2<Tvb, Tfb>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Tk, Ttds, CGAL::Exact_predicates_tag>;
+
+/// The smallest angle of a triangle (radians) and its longest squared edge.
+inline std::pair<double, double> triangle_quality(const Tk::Point_2& a, const Tk::Point_2& b, const Tk::Point_2& c) {
+  const double ab = CGAL::squared_distance(a, b), bc = CGAL::squared_distance(b, c), ca = CGAL::squared_distance(c, a);
+  const double cross = std::abs((b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x()));
+  // sin of the angle at each corner = cross / (product of its two sides)
+  const double sa = cross / std::sqrt(ab * ca), sb = cross / std::sqrt(ab * bc), sc = cross / std::sqrt(bc * ca);
+  // the smallest angle is opposite the shortest side, and below 90 degrees
+  const double shortest = std::min({ab, bc, ca});
+  const double s = shortest == bc ? sa : shortest == ca ? sb : sc;
+  return {std::asin(std::min(1.0, s)), std::max({ab, bc, ca})};
+}
+
+} // namespace detail
+
+/// Grid lines over [0, extent]: the `features` (coordinates of long
+/// axis-parallel boundary segments, so that cells can lie along them), and
+/// between two neighbouring features equal cells of at most `cell`.
+inline std::vector<double> cell_lines(double extent, double cell, std::vector<double> features) {
+  features.push_back(0);
+  features.push_back(extent);
+  std::sort(features.begin(), features.end());
+  features.erase(std::unique(features.begin(), features.end()), features.end());
+  std::vector<double> lines{0};
+  for (std::size_t f = 1; f < features.size(); ++f) {
+    const double a = features[f - 1], b = features[f];
+    const std::size_t n = std::max<std::size_t>(1, std::size_t(std::ceil((b - a) / cell - 1e-9)));
+    for (std::size_t k = 1; k <= n; ++k) lines.push_back(k == n ? b : a + (b - a) * double(k) / double(n));
+  }
+  return lines;
+}
+
+/// Whether the segment from a to b meets the box [x0, x1] x [y0, y1]
+/// (Liang-Barsky clipping; a point is a segment too).
+template <class Point>
+bool segment_meets_box(const Point& a, const Point& b, double x0, double y0, double x1, double y1) {
+  double t0 = 0, t1 = 1;
+  const double d[2] = {b.x() - a.x(), b.y() - a.y()};
+  const double lo[2] = {x0 - a.x(), y0 - a.y()}, hi[2] = {x1 - a.x(), y1 - a.y()};
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0) {
+      if (lo[k] > 0 || hi[k] < 0) return false;
+      continue;
+    }
+    double ta = lo[k] / d[k], tb = hi[k] / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+/// The squares of the quad grid that no boundary comes near: cell (i, j) is
+/// [xs[i], xs[i+1]] x [ys[j], ys[j+1]]; kept[j * nx + i].
+struct Quad_cells {
+  std::vector<double> xs, ys;
+  std::vector<char> kept;
+  std::size_t nx() const { return xs.size() - 1; }
+  std::size_t ny() const { return ys.size() - 1; }
+};
+
+inline Quad_cells quad_cells(const Boundary_segments& boundary, double width, double height, double cell,
+                             double clearance, double feature_length, bool open_blocks, double ax, double ay) {
+  using detail::Tk;
+  using Point = Tk::Point_2;
+  Quad_cells q;
+  // Axis-parallel boundary segments at least `feature_length` long become grid lines.
+  std::vector<double> fx, fy;
+  for (const auto& [a, b] : boundary.segments) {
+    const Corner &ca = boundary.nodes[a], &cb = boundary.nodes[b];
+    if (ca.x == cb.x && std::abs(double(ca.y - cb.y)) * ay >= feature_length) fx.push_back(double(ca.x) * ax);
+    if (ca.y == cb.y && std::abs(double(ca.x - cb.x)) * ax >= feature_length) fy.push_back(double(ca.y) * ay);
+  }
+  q.xs = cell_lines(width, cell, fx);
+  q.ys = cell_lines(height, cell, fy);
+  const std::size_t nx = q.nx(), ny = q.ny();
+  q.kept.assign(nx * ny, 1);
+  auto index = [](const std::vector<double>& lines, double x) {
+    const std::size_t k = std::size_t(std::upper_bound(lines.begin(), lines.end(), x) - lines.begin());
+    return std::min(lines.size() - 2, k == 0 ? 0 : k - 1);
+  };
+  auto column = [&](double x) { return index(q.xs, x); };
+  auto row = [&](double y) { return index(q.ys, y); };
+  // A cell is dropped when a boundary node that is not a grid corner, or a
+  // boundary segment that is not on a grid line, comes within `clearance` of it.
+  auto drop_near = [&](const Point& a, const Point& b) {
+    const std::size_t i0 = column(std::min(a.x(), b.x()) - clearance), i1 = column(std::max(a.x(), b.x()) + clearance);
+    const std::size_t j0 = row(std::min(a.y(), b.y()) - clearance), j1 = row(std::max(a.y(), b.y()) + clearance);
+    for (std::size_t j = j0; j <= j1; ++j)
+      for (std::size_t i = i0; i <= i1; ++i) {
+        char& k = q.kept[j * nx + i];
+        if (!k) continue;
+        if (segment_meets_box(a, b, q.xs[i] - clearance, q.ys[j] - clearance, q.xs[i + 1] + clearance,
+                              q.ys[j + 1] + clearance))
+          k = 0;
+      }
+  };
+  // A segment on a grid line (the border's among them) is made of cell sides
+  // (a node of it inside a cell side drops the cell).
+  auto along_grid = [&](const Corner& a, const Corner& b) {
+    return (a.x == b.x && std::binary_search(q.xs.begin(), q.xs.end(), double(a.x) * ax)) ||
+           (a.y == b.y && std::binary_search(q.ys.begin(), q.ys.end(), double(a.y) * ay));
+  };
+  // a node at a corner of the grid is a corner of its cells
+  auto is_grid_corner = [&](const Corner& c) {
+    return std::binary_search(q.xs.begin(), q.xs.end(), double(c.x) * ax) &&
+           std::binary_search(q.ys.begin(), q.ys.end(), double(c.y) * ay);
+  };
+  for (const Corner& c : boundary.nodes)
+    if (!is_grid_corner(c)) drop_near(Point(double(c.x) * ax, double(c.y) * ay), Point(double(c.x) * ax, double(c.y) * ay));
+  for (const auto& [a, b] : boundary.segments) {
+    const Corner &ca = boundary.nodes[a], &cb = boundary.nodes[b];
+    if (!along_grid(ca, cb))
+      drop_near(Point(double(ca.x) * ax, double(ca.y) * ay), Point(double(cb.x) * ax, double(cb.y) * ay));
+  }
+  // An opening of the kept cells (erode, then dilate within what was kept;
+  // outside the image counts as kept): single cells and one-cell spurs cost
+  // more triangles around them than they save.
+  if (open_blocks) {
+    auto at = [&](const std::vector<char>& m, long i, long j) {
+      return i < 0 || j < 0 || i >= long(nx) || j >= long(ny) || m[std::size_t(j) * nx + std::size_t(i)];
+    };
+    std::vector<char> eroded(q.kept.size(), 0);
+    for (long j = 0; j < long(ny); ++j)
+      for (long i = 0; i < long(nx); ++i) {
+        bool all = true;
+        for (long dj = -1; dj <= 1; ++dj)
+          for (long di = -1; di <= 1; ++di) all = all && at(q.kept, i + di, j + dj);
+        eroded[std::size_t(j) * nx + std::size_t(i)] = all;
+      }
+    for (long j = 0; j < long(ny); ++j)
+      for (long i = 0; i < long(nx); ++i) {
+        char& k = q.kept[std::size_t(j) * nx + std::size_t(i)];
+        if (!k) continue;
+        bool any = false;
+        for (long dj = -1; dj <= 1; ++dj)
+          for (long di = -1; di <= 1; ++di) {
+            const long a = i + di, b = j + dj;
+            any = any || (a >= 0 && b >= 0 && a < long(nx) && b < long(ny) && eroded[std::size_t(b) * nx + std::size_t(a)]);
+          }
+        k = any;
+      }
+  }
+  return q;
+}
+
+/// The working mesh of `boundary` on [0, width] x [0, height] (see the file
+/// comment).
+/// One attempt of build_working_mesh with these cells (none if empty);
+/// false, with the cells whose sides refinement split dropped, if any was.
+inline bool try_working_mesh(const Boundary_segments& boundary, double width, double height,
+                             const Triangulation_options& options, Quad_cells& cells, Working_mesh& w) {
+  using namespace detail;
+  using Point = Tk::Point_2;
+  Cdt cdt;
+  std::vector<Cdt::Vertex_handle> handle(boundary.nodes.size());
+  for (std::size_t k = 0; k < boundary.nodes.size(); ++k) {
+    handle[k] = cdt.insert(Point(double(boundary.nodes[k].x) * options.ax, double(boundary.nodes[k].y) * options.ay));
+    handle[k]->info().value = true;
+  }
+  const bool bounded = options.max_size > 0;
+  const double spacing = bounded ? options.lattice * options.max_size : 0;
+  // Segments inside the image longer than the spacing are cut into equal
+  // pieces (refinement would halve them, twice as many as needed).
+  std::vector<std::pair<Point, Point>> pieces;
+  for (const auto& [a, b] : boundary.segments) {
+    const Point pa = handle[a]->point(), pb = handle[b]->point();
+    const double length = std::sqrt(CGAL::squared_distance(pa, pb));
+    // (not those on a grid line, the border's among them: the cell corners cut them)
+    auto on_line = [](const std::vector<double>& lines, double x) {
+      return std::binary_search(lines.begin(), lines.end(), x);
+    };
+    const bool along_grid = (pa.x() == pb.x() && (pa.x() == 0 || pa.x() == width || on_line(cells.xs, pa.x()))) ||
+                            (pa.y() == pb.y() && (pa.y() == 0 || pa.y() == height || on_line(cells.ys, pa.y())));
+    const std::size_t parts = spacing > 0 && !along_grid ? std::size_t(std::ceil(length / spacing - 1e-9)) : 1;
+    Cdt::Vertex_handle previous = handle[a];
+    for (std::size_t k = 1; k <= parts; ++k) {
+      Cdt::Vertex_handle next = k == parts ? handle[b]
+                                           : cdt.insert(Point(pa.x() + (pb.x() - pa.x()) * double(k) / double(parts),
+                                                              pa.y() + (pb.y() - pa.y()) * double(k) / double(parts)));
+      next->info().value = true;
+      cdt.insert_constraint(previous, next);
+      previous = next;
+    }
+    pieces.emplace_back(pa, pb);
+  }
+  // The quad cells, their corners fixed and their sides constrained.
+  std::vector<Cdt::Vertex_handle> corner;
+  std::vector<Point> seeds;
+  if (!cells.kept.empty()) {
+    const std::size_t nx = cells.nx(), ny = cells.ny();
+    corner.assign((nx + 1) * (ny + 1), Cdt::Vertex_handle());
+    auto node = [&](std::size_t i, std::size_t j) {
+      Cdt::Vertex_handle& v = corner[j * (nx + 1) + i];
+      if (v == Cdt::Vertex_handle()) {
+        v = cdt.insert(Point(cells.xs[i], cells.ys[j]));
+        v->info().value = true;
+      }
+      return v;
+    };
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        if (cells.kept[j * nx + i]) {
+          node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1);
+          seeds.emplace_back((cells.xs[i] + cells.xs[i + 1]) / 2, (cells.ys[j] + cells.ys[j + 1]) / 2);
+        }
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        if (cells.kept[j * nx + i]) {
+          const Cdt::Vertex_handle c[4] = {node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)};
+          for (int k = 0; k < 4; ++k) cdt.insert_constraint(c[k], c[(k + 1) % 4]);
+        }
+  }
+  if (bounded && options.band_lattice) {
+    // A triangular lattice fills what is farther than `clearance` from the
+    // boundaries and from the kept cells.
+    const double clearance = options.clearance * spacing;
+    const double cell = std::max(clearance, 1.0);
+    const std::size_t nx = std::size_t(width / cell) + 1, ny = std::size_t(height / cell) + 1;
+    std::vector<std::vector<std::uint32_t>> near(nx * ny);
+    for (std::uint32_t k = 0; k < pieces.size(); ++k) {
+      const auto& [pa, pb] = pieces[k];
+      const std::size_t i0 = std::size_t(std::max(0.0, std::min(pa.x(), pb.x()) - clearance) / cell);
+      const std::size_t i1 = std::min(nx - 1, std::size_t((std::max(pa.x(), pb.x()) + clearance) / cell));
+      const std::size_t j0 = std::size_t(std::max(0.0, std::min(pa.y(), pb.y()) - clearance) / cell);
+      const std::size_t j1 = std::min(ny - 1, std::size_t((std::max(pa.y(), pb.y()) + clearance) / cell));
+      for (std::size_t j = j0; j <= j1; ++j)
+        for (std::size_t i = i0; i <= i1; ++i) near[j * nx + i].push_back(k);
+    }
+    const double row = spacing * std::sqrt(3.0) / 2;
+    std::vector<Point> lattice;
+    for (std::size_t r = 0; double(r) * row <= height; ++r)
+      for (double x = (r % 2 ? spacing / 2 : 0); x <= width; x += spacing) {
+        const Point p(x, double(r) * row);
+        const std::size_t i = std::min(nx - 1, std::size_t(x / cell)), j = std::min(ny - 1, std::size_t(p.y() / cell));
+        bool clear = true;
+        for (std::uint32_t k : near[j * nx + i])
+          if (CGAL::squared_distance(p, Tk::Segment_2(pieces[k].first, pieces[k].second)) < clearance * clearance) {
+            clear = false;
+            break;
+          }
+        if (clear && !cells.kept.empty()) {
+          const std::size_t ci = std::size_t(std::upper_bound(cells.xs.begin(), cells.xs.end(), x) - cells.xs.begin());
+          const std::size_t cj = std::size_t(std::upper_bound(cells.ys.begin(), cells.ys.end(), p.y()) - cells.ys.begin());
+          // the cells around the cell of p
+          for (std::size_t j = cj >= 2 ? cj - 2 : 0; clear && j <= std::min(cells.ny() - 1, cj); ++j)
+            for (std::size_t i = ci >= 2 ? ci - 2 : 0; clear && i <= std::min(cells.nx() - 1, ci); ++i)
+              if (cells.kept[j * cells.nx() + i] &&
+                  segment_meets_box(p, p, cells.xs[i] - clearance, cells.ys[j] - clearance, cells.xs[i + 1] + clearance,
+                                    cells.ys[j + 1] + clearance))
+                clear = false;
+        }
+        if (clear) lattice.push_back(p);
+      }
+    cdt.insert(lattice.begin(), lattice.end());
+  }
+  const double margin = 0.25;
+  const double s = std::sin((options.min_angle_deg + margin) * 3.14159265358979323846 / 180);
+  CGAL::refine_Delaunay_mesh_2(cdt, seeds.begin(), seeds.end(), CGAL::Delaunay_mesh_size_criteria_2<Cdt>(s * s, options.max_size),
+                               false);
+
+  // To a Surface_mesh with the boundary nodes and cell corners fixed, the
+  // points refinement put on a constrained segment sliding along it, and the
+  // constrained edges noted.
+  // A cell whose side refinement split is dropped, and the mesh made again.
+  const std::size_t nx = cells.xs.empty() ? 0 : cells.nx(), ny = cells.ys.empty() ? 0 : cells.ny();
+  auto cell_corners = [&](std::size_t i, std::size_t j) {
+    return std::array<Cdt::Vertex_handle, 4>{corner[j * (nx + 1) + i], corner[j * (nx + 1) + i + 1],
+                                             corner[(j + 1) * (nx + 1) + i + 1], corner[(j + 1) * (nx + 1) + i]};
+  };
+  bool split = false;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      if (!cells.kept[j * nx + i]) continue;
+      const auto c = cell_corners(i, j);
+      for (int k = 0; k < 4; ++k)
+        if (!cdt.is_edge(c[k], c[(k + 1) % 4])) {
+          cells.kept[j * nx + i] = 0;
+          split = true;
+          break;
+        }
+    }
+  if (split) return false;
+
+  w = Working_mesh();
+  std::map<Cdt::Vertex_handle, Work_mesh::Vertex_index> id;
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    id[v] = w.mesh.add_vertex(v->point());
+    w.kind.push_back(v->info().value ? Node_kind::fixed
+                                     : cdt.are_there_incident_constraints(v) ? Node_kind::on_boundary : Node_kind::free);
+  }
+  auto add_triangle = [&](Cdt::Face_handle f) {
+    w.mesh.add_face(id[f->vertex(0)], id[f->vertex(1)], id[f->vertex(2)]);
+    for (int k = 0; k < 3; ++k)
+      if (f->is_constrained(k))
+        w.constrained.insert(pair_key(std::uint32_t(id[f->vertex(cdt.ccw(k))]), std::uint32_t(id[f->vertex(cdt.cw(k))])));
+  };
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    if (f->is_in_domain()) add_triangle(f);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      if (cells.kept[j * nx + i]) {
+        const auto c = cell_corners(i, j);
+        w.mesh.add_face(id[c[0]], id[c[1]], id[c[2]], id[c[3]]);
+        ++w.quads_from_cells;
+      }
+  return true;
+}
+
+/// The working mesh of `boundary` on [0, width] x [0, height] (see the file
+/// comment): the quad cells that refinement leaves whole, after up to three
+/// attempts that drop those it split, or none.
+inline Working_mesh build_working_mesh(const Boundary_segments& boundary, double width, double height,
+                                       const Triangulation_options& options) {
+  Quad_cells cells;
+  if (options.max_size > 0 && options.quads)
+    cells = quad_cells(boundary, width, height, options.cell * options.max_size, options.cell_clearance * options.max_size,
+                       options.feature_length * options.max_size, options.open_blocks, options.ax, options.ay);
+  Working_mesh w;
+  for (std::size_t attempt = 0; attempt < 8; ++attempt)
+    if (try_working_mesh(boundary, width, height, options, cells, w)) {
+      w.attempts = attempt + 1;
+      return w;
+    }
+  cells = Quad_cells();
+  try_working_mesh(boundary, width, height, options, cells, w);
+  w.attempts = 9;
+  return w;
+}
+
+} // namespace mesh_image
+} // namespace internal
+} // namespace phasemesh
+
+#endif // PHASEMESH_INTERNAL_MESH_IMAGE_QUALITY_TRIANGULATION_H
