@@ -166,6 +166,26 @@ if [ "$(ls "$work/steps" | tr '\n' ' ')" = "01-grid.png 02-refine.png 03-refine.
 err=$("$tool" auto "$data/small.ppm" --progress yes -o "$work/p.json" 2>&1 >/dev/null)
 if [ "$(printf '%s\n' "$err" | grep -c '^phasemesh: ')" -eq 8 ]; then ok; else bad "auto progress lines: $err"; fi
 
+# mesh: the target and the angle floor in the summary, every format read back, progress lines
+out=$("$tool" mesh "$data/two_circles.png" --homogeneity 0.995 --max-size 12 -o "$work/mesh.json" -o "$work/mesh.msh" \
+      -o "$work/mesh.vtu" -o "$work/mesh.inp" -o "$work/mesh.png")
+if "$python" - "$out" "$work" <<'PY'
+import json, sys, meshio
+s = json.loads(sys.argv[1])
+assert s["homogeneity_index"] >= 0.995 and s["min_angle_deg"] >= 20 and s["max_angle_deg"] <= 150, s
+assert s["illegal"] == 0 and s["quads"] > 0 and s["elements"] == s["triangles"] + s["quads"], s
+j = json.load(open(sys.argv[2] + "/mesh.json"))
+assert len(j["elements"]) == s["elements"] and len(j["nodes"]) == s["nodes"]
+for ext in ("msh", "vtu", "inp"):
+    m = meshio.read(sys.argv[2] + "/mesh." + ext)
+    assert sum(len(c.data) for c in m.cells if c.type in ("triangle", "quad")) == s["elements"], ext
+PY
+then ok; else bad "mesh summary / formats: $out"; fi
+out=$("$tool" mesh "$data/composition.png" --homogeneity 1 --no-quads -o "$work/tri.json")
+if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert s['quads']==0 and s['homogeneity_index']>=1-1e-12 and s['min_angle_deg']>=20, s" "$out"; then ok; else bad "mesh --no-quads at 1: $out"; fi
+err=$("$tool" mesh "$data/small.ppm" --progress yes -o "$work/mp.json" 2>&1 >/dev/null)
+if [ "$(printf '%s\n' "$err" | grep -c '^phasemesh: ')" -ge 4 ]; then ok; else bad "mesh progress lines: $err"; fi
+
 out=$("$tool" grid "$data/small_categories.pgm" --labels --nx 6 --ny 6 --size 5 5 --triangles moderate -o "$work/t.vtu")
 if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then ok; else bad "triangle grid: $out"; fi
 out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")
@@ -303,6 +323,12 @@ refuse "smooth: threshold 0" smooth $L --skeleton "$m" --targets heterogeneous:0
 refuse "grid: option value missing" grid "$data/small.ppm" --nx -o "$o"
 refuse "auto: unknown option" auto "$data/small.ppm" --minscale 5 --finescale 2 -o "$o"
 refuse "auto: negative threshold" auto "$data/small.ppm" --threshold -0.2 -o "$o"
+refuse "mesh: homogeneity above 1" mesh "$data/small.ppm" --homogeneity 1.5 -o "$o"
+refuse "mesh: homogeneity 0" mesh "$data/small.ppm" --homogeneity 0 -o "$o"
+refuse "mesh: angle above 20.5" mesh "$data/small.ppm" --min-angle 30 -o "$o"
+refuse "mesh: negative max size" mesh "$data/small.ppm" --max-size -2 -o "$o"
+refuse "mesh: max size too small" mesh "$data/small.ppm" --max-size 0.001 -o "$o"
+refuse "mesh: unknown units" mesh "$data/small.ppm" --units inches -o "$o"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
 echo "$passed passed, $failed failed"

@@ -12,6 +12,7 @@
 
 #include <phasemesh/auto_skeleton.h>
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/mesh_image.h>
 #include <phasemesh/anneal.h>
 #include <phasemesh/fix_illegal_elements.h>
 #include <phasemesh/refine.h>
@@ -46,6 +47,14 @@ int fail(const std::string& reason, int status) {
   std::replace(line.begin(), line.end(), '\n', ' ');
   std::cerr << "phasemesh: error: " << line << '\n';
   return status;
+}
+
+/// The Units named by --units.
+phasemesh::Units units_of(const std::string& units) {
+  if (units == "pixel") return phasemesh::Units::pixel;
+  if (units == "physical") return phasemesh::Units::physical;
+  if (units == "fractional") return phasemesh::Units::fractional;
+  throw phasemesh::Invalid_parameter("unknown --units '" + units + "': use pixel, physical or fractional");
 }
 
 struct Grid_command {
@@ -172,11 +181,7 @@ struct Auto_command {
     outputs.check();
     if (!step_pictures.empty() && !std::filesystem::is_directory(step_pictures))
       throw phasemesh::Invalid_parameter("--step-pictures " + step_pictures + " is not an existing folder");
-    phasemesh::Units u = phasemesh::Units::pixel;
-    if (units == "physical") u = phasemesh::Units::physical;
-    else if (units == "fractional") u = phasemesh::Units::fractional;
-    else if (units != "pixel")
-      throw phasemesh::Invalid_parameter("unknown --units '" + units + "': use pixel, physical or fractional");
+    const phasemesh::Units u = units_of(units);
     if (progress != "auto" && progress != "yes" && progress != "no")
       throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
     const phasemesh::Label_image labels = image.read();
@@ -206,6 +211,71 @@ struct Auto_command {
       phasemesh::internal::write_file_atomically((std::filesystem::path(step_pictures) / name).string(),
                                                  [&](std::ostream& out) { out << bytes; });
     std::cout << summary(mesh, measures, domain, seconds).dump() << std::endl;
+  }
+};
+
+/// Prints one line per stage of mesh_image on stderr.
+struct Mesh_progress_visitor : phasemesh::Mesh_image_visitor {
+  void stage(const phasemesh::Mesh_image_stage& s, const Mesh&) {
+    std::fprintf(stderr, "phasemesh: %-12s %8zu nodes %8zu elements  homogeneity index %.4f  %.3f s%s\n",
+                 s.name.c_str(), s.nodes, s.elements, s.homogeneity_index, s.seconds,
+                 s.run > 1 ? "  (second run, larger budget)" : "");
+  }
+};
+
+struct Mesh_command {
+  Image_options image;
+  Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
+  Picture_options picture;
+  double homogeneity = 0.99;
+  double min_angle = 20;
+  std::optional<double> max_size;
+  bool no_quads = false;
+  std::string units = "pixel";
+  unsigned int seed = 0;
+  std::string progress = "auto";
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("mesh", "the finite-element mesh with the fewest elements at a homogeneity target, "
+                                         "no triangle angle below a floor (phasemesh's own method)");
+    image.add_to(*c, true);
+    c->add_option("--homogeneity", homogeneity, "the homogeneity index to reach at least, in (0, 1] (default 0.99)");
+    c->add_option("--min-angle", min_angle, "the smallest triangle angle in degrees, in (0, 20.5] (default 20)");
+    c->add_option("--max-size", max_size, "the longest element edge in --units (default: no bound)");
+    c->add_flag("--no-quads", no_quads, "triangles only (default: quads where they fit, angles within [30, 150])");
+    c->add_option("--units", units, "units of --max-size: pixel (default), physical or fractional");
+    c->add_option("--seed", seed, "random seed of the smoothing order (default 0)");
+    c->add_option("--progress", progress, "a line per stage on stderr: auto (when stderr is a terminal), yes or no");
+    outputs.add_to(*c);
+    picture.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    const phasemesh::Svg_options svg = picture.svg();
+    outputs.check();
+    const phasemesh::Units u = units_of(units);
+    if (progress != "auto" && progress != "yes" && progress != "no")
+      throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
+    const phasemesh::Label_image labels = image.read();
+    const phasemesh::Category_runs runs(labels);
+    namespace np = phasemesh::parameters;
+    const auto parameters = np::homogeneity(homogeneity)
+                                .min_angle(min_angle)
+                                .max_size(max_size ? *max_size : std::numeric_limits<double>::infinity())
+                                .quads(!no_quads)
+                                .units(u)
+                                .random_seed(seed);
+    Mesh mesh;
+    const bool show = progress == "yes" || (progress == "auto" && isatty(2));
+    // seconds: the stages alone (the progress lines' measurements excluded)
+    const double seconds = show ? phasemesh::mesh_image(mesh, runs, parameters.visitor(Mesh_progress_visitor())).seconds
+                                : phasemesh::mesh_image(mesh, runs, parameters).seconds;
+    const auto measures = measure(mesh, runs);
+    outputs.write([&](const std::string& extension, std::ostream& out) {
+      write_mesh(extension, out, mesh, labels, svg);
+    });
+    std::cout << summary(mesh, measures, phasemesh::domain_of(labels), seconds).dump() << std::endl;
   }
 };
 
@@ -569,6 +639,8 @@ int main(int argc, char** argv) {
                ": finite-element meshes that follow the phases of a microstructure image"};
   app.require_subcommand(1);
   app.set_version_flag("--version", PHASEMESH_VERSION_STRING);
+  Mesh_command mesh_command;
+  mesh_command.add_to(app);
   Auto_command automatic;
   automatic.add_to(app);
   Grid_command grid;
