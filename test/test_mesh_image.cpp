@@ -195,8 +195,8 @@ TEST_CASE("mesh_image's boundary stages: tracing, cleaning and simplification ke
     }
   CHECK(traced == edges);
   // Cleaning: exactly the pixels reported change, and no more than the budget.
-  mi::Label_grid clean = grid;
-  const std::size_t changed = mi::remove_small_components(clean, 500, std::numeric_limits<double>::infinity());
+  std::size_t changed = 0;
+  const mi::Label_grid clean = mi::Small_components(grid, 500).clean(500, changed);
   std::size_t differ = 0;
   for (std::size_t p = 0; p < grid.label.size(); ++p) differ += grid.label[p] != clean.label[p];
   CHECK(differ == changed);

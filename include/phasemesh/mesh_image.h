@@ -223,6 +223,8 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
   double visiting = 0; // the visitor's measurements and calls
   const mi::Label_grid labels = mi::label_grid(runs);
   const double pixels = double(labels.width) * double(labels.height);
+  // (components up to the largest budget a run may get: 4 times the first)
+  const mi::Small_components components(labels, std::min(pixels / 2, 4 * (1 - s.homogeneity) * pixels));
 
   struct Run {
     Mesh mesh;
@@ -255,14 +257,14 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
     mi::Boundary_segments boundary;
     double share = 0.1;
     for (int round = 0; round < 3; ++round) {
-      mi::Label_grid clean = labels;
-      const double changed = double(mi::remove_small_components(clean, budget * share, std::numeric_limits<double>::infinity()));
+      std::size_t changed = 0;
+      const mi::Label_grid clean = components.clean(budget * share, changed);
       const mi::Boundary_chains chains = mi::trace_boundaries(clean);
       mi::Boundary_simplifier simplifier(chains, 60, s.ax, s.ay);
-      boundary = simplifier.simplify(std::max(0.0, budget - changed), 5);
-      const double unspent = budget - changed - boundary.area_error;
+      boundary = simplifier.simplify(std::max(0.0, budget - double(changed)), 5);
+      const double unspent = budget - double(changed) - boundary.area_error;
       if (unspent <= 0.25 * budget || share >= 1) break;
-      share = std::min(1.0, (changed + 0.9 * unspent) / budget);
+      share = std::min(1.0, (double(changed) + 0.9 * unspent) / budget);
     }
     r.boundary_nodes = boundary.nodes.size();
     if constexpr (measure) {

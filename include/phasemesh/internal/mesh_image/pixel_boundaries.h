@@ -6,14 +6,14 @@
 // Labels: one category per pixel, row j from the bottom (Category_runs'
 // rows), stored densely.
 //
-// Cleaning (`remove_small_components`): the 4-connected components of equal
+// Cleaning (`Small_components`): the 4-connected components of equal
 // category; a component is given to the neighbouring component with which it
 // shares the longest boundary, cheapest first, where the price of a
 // component is its area over the number of corners of its boundary (the
-// nodes it costs), as long as the price is at most `max_price` and the areas
-// given away add up to at most `budget` pixels. The pixels that change
-// category are the ones the mesh will get wrong, and the count returned is
-// exact (a pixel given away twice and back again counts once, or not at all).
+// nodes it costs), as long as the areas given away add up to at most the
+// budget. The pixels that change category are the ones the mesh will get
+// wrong, and the count returned is exact (a pixel given away and back again
+// does not count).
 //
 // Tracing (`trace_boundaries`): every pixel edge between two categories and
 // every edge of the image's border is a boundary edge. A pixel corner where
@@ -75,130 +75,156 @@ inline std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t
 
 } // namespace detail
 
-/// Gives the small components of `grid` to their neighbours (see the file
-/// comment); returns the number of pixels whose category changed.
-inline std::size_t remove_small_components(Label_grid& grid, double budget, double max_price) {
-  const std::size_t w = grid.width, h = grid.height, n = w * h;
-  if (n == 0 || budget < 1) return 0;
-  // Components, by union-find over the pixels.
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  for (std::size_t j = 0; j < h; ++j)
-    for (std::size_t i = 0; i < w; ++i) {
-      const std::size_t p = j * w + i;
-      if (i > 0 && grid.label[p - 1] == grid.label[p]) {
-        const std::uint32_t a = detail::find_root(parent, std::uint32_t(p - 1)), b = detail::find_root(parent, std::uint32_t(p));
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+/// The 4-connected components of a label grid, with what cleaning needs of
+/// those that could be given away (area up to `largest`): the corners of
+/// their boundaries and the boundary lengths they share with their
+/// neighbours. Analysed once; clean() then works for any budget.
+class Small_components {
+public:
+  Small_components(const Label_grid& grid, double largest) : grid_(grid) {
+    const std::size_t w = grid.width, h = grid.height, n = w * h;
+    // Components, by union-find over the runs of equal pixels in each row.
+    component_.resize(n);
+    std::vector<std::uint32_t> parent;
+    for (std::size_t j = 0; j < h; ++j)
+      for (std::size_t i = 0; i < w; ++i) {
+        const std::size_t p = j * w + i;
+        if (i > 0 && grid.label[p - 1] == grid.label[p]) {
+          component_[p] = component_[p - 1];
+        } else {
+          component_[p] = std::uint32_t(parent.size());
+          parent.push_back(std::uint32_t(parent.size()));
+        }
+        if (j > 0 && grid.label[p - w] == grid.label[p]) {
+          const std::uint32_t a = detail::find_root(parent, component_[p - w]), b = detail::find_root(parent, component_[p]);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
       }
-      if (j > 0 && grid.label[p - w] == grid.label[p]) {
-        const std::uint32_t a = detail::find_root(parent, std::uint32_t(p - w)), b = detail::find_root(parent, std::uint32_t(p));
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
+    std::vector<std::uint32_t> id(parent.size(), std::uint32_t(-1));
+    std::uint32_t count = 0;
+    for (std::uint32_t r = 0; r < parent.size(); ++r) {
+      const std::uint32_t root = detail::find_root(parent, r);
+      if (id[root] == std::uint32_t(-1)) id[root] = count++;
+      id[r] = id[root];
     }
-  std::vector<std::uint32_t> component(n), id_of_root(n, std::uint32_t(-1));
-  std::uint32_t count = 0;
-  for (std::size_t p = 0; p < n; ++p) {
-    const std::uint32_t r = detail::find_root(parent, std::uint32_t(p));
-    if (id_of_root[r] == std::uint32_t(-1)) id_of_root[r] = count++;
-    component[p] = id_of_root[r];
+    for (std::uint32_t& c : component_) c = id[c];
+    area_.assign(count, 0.0);
+    category_.assign(count, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+      area_[component_[p]] += 1;
+      category_[component_[p]] = grid.label[p];
+    }
+    small_.assign(count, 0);
+    for (std::uint32_t c = 0; c < count; ++c) small_[c] = area_[c] <= largest;
+    corners_.assign(count, 0.0);
+    shared_.resize(count);
+    // A pixel corner is a corner of component c's boundary where c holds one
+    // or three of the four pixels around it, or two diagonal ones.
+    auto comp = [&](std::size_t i, std::size_t j) -> std::uint32_t { // i, j shifted by one
+      if (i == 0 || j == 0 || i > w || j > h) return std::uint32_t(-1);
+      return component_[(j - 1) * w + (i - 1)];
+    };
+    for (std::size_t j = 0; j <= h; ++j)
+      for (std::size_t i = 0; i <= w; ++i) {
+        const std::uint32_t q[4] = {comp(i, j), comp(i + 1, j), comp(i + 1, j + 1), comp(i, j + 1)};
+        if (q[0] == q[1] && q[1] == q[2] && q[2] == q[3]) continue;
+        for (int k = 0; k < 4; ++k) {
+          const std::uint32_t c = q[k];
+          if (c == std::uint32_t(-1) || !small_[c]) continue;
+          bool first = true;
+          for (int m = 0; m < k; ++m) first = first && q[m] != c;
+          if (!first) continue;
+          int held = 0;
+          for (int m = 0; m < 4; ++m) held += q[m] == c;
+          const bool diagonal = held == 2 && q[(k + 2) % 4] == c;
+          if (held == 1 || held == 3 || diagonal) corners_[c] += diagonal ? 2 : 1;
+        }
+      }
+    auto note = [&](std::uint32_t a, std::uint32_t b) {
+      for (std::uint32_t x : {a, b}) {
+        if (!small_[x]) continue;
+        const std::uint32_t y = x == a ? b : a;
+        auto& s = shared_[x];
+        auto it = std::find_if(s.begin(), s.end(), [&](const auto& e) { return e.first == y; });
+        if (it == s.end()) s.emplace_back(y, 1.0);
+        else it->second += 1;
+      }
+    };
+    for (std::size_t j = 0; j < h; ++j)
+      for (std::size_t i = 0; i < w; ++i) {
+        const std::size_t p = j * w + i;
+        if (i > 0 && component_[p - 1] != component_[p]) note(component_[p - 1], component_[p]);
+        if (j > 0 && component_[p - w] != component_[p]) note(component_[p - w], component_[p]);
+      }
   }
-  std::vector<double> area(count, 0.0);
-  for (std::size_t p = 0; p < n; ++p) area[component[p]] += 1;
-  // Corners of each small component's boundary (turns), and its shared
-  // boundary lengths, only for the components that could be given away.
-  const double largest = std::min(budget, double(n) / 2);
-  std::vector<char> small(count, 0);
-  for (std::uint32_t c = 0; c < count; ++c) small[c] = area[c] <= largest;
-  std::vector<double> corners(count, 0.0);
-  auto comp = [&](long i, long j) -> std::uint32_t {
-    if (i < 0 || j < 0 || i >= long(w) || j >= long(h)) return std::uint32_t(-1);
-    return component[std::size_t(j) * w + std::size_t(i)];
-  };
-  // A pixel corner is a corner of component c's boundary where c holds one or
-  // three of the four pixels around it, or two diagonal ones.
-  for (long j = 0; j <= long(h); ++j)
-    for (long i = 0; i <= long(w); ++i) {
-      const std::uint32_t q[4] = {comp(i - 1, j - 1), comp(i, j - 1), comp(i, j), comp(i - 1, j)};
-      for (int k = 0; k < 4; ++k) {
-        const std::uint32_t c = q[k];
-        if (c == std::uint32_t(-1) || !small[c]) continue;
-        bool first = true;
-        for (int m = 0; m < k; ++m)
-          if (q[m] == c) first = false;
-        if (!first) continue;
-        int held = 0;
-        for (int m = 0; m < 4; ++m) held += q[m] == c;
-        const bool diagonal = held == 2 && q[(k + 2) % 4] == c;
-        if (held == 1 || held == 3 || diagonal) corners[c] += diagonal ? 2 : 1;
-      }
-    }
-  std::vector<std::vector<std::pair<std::uint32_t, double>>> shared(count);
-  auto note = [&](std::uint32_t a, std::uint32_t b) {
-    if (a == b) return;
-    for (std::uint32_t x : {a, b}) {
-      const std::uint32_t y = x == a ? b : a;
-      if (!small[x]) continue;
-      auto& s = shared[x];
-      auto it = std::find_if(s.begin(), s.end(), [&](const auto& e) { return e.first == y; });
-      if (it == s.end()) s.emplace_back(y, 1.0);
-      else it->second += 1;
-    }
-  };
-  for (std::size_t j = 0; j < h; ++j)
-    for (std::size_t i = 0; i < w; ++i) {
-      const std::size_t p = j * w + i;
-      if (i > 0) note(component[p - 1], component[p]);
-      if (j > 0) note(component[p - w], component[p]);
-    }
-  // Cheapest first; a component that has absorbed others is priced again.
-  std::vector<std::uint32_t> owner(count);
-  std::iota(owner.begin(), owner.end(), 0u);
-  using Entry = std::pair<double, std::uint32_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-  auto price = [&](std::uint32_t c) { return area[c] / std::max(4.0, corners[c]); };
-  for (std::uint32_t c = 0; c < count; ++c)
-    if (small[c] && price(c) <= max_price) queue.emplace(price(c), c);
-  double spent = 0;
-  while (!queue.empty()) {
-    const auto [p, c] = queue.top();
-    queue.pop();
-    if (detail::find_root(owner, c) != c || p != price(c)) continue;
-    if (spent + area[c] > budget) continue;
-    // The neighbour with the longest shared boundary (after earlier merges).
+
+  std::size_t number_of_components() const { return area_.size(); }
+
+  /// The grid with small components given to their neighbours, cheapest
+  /// first (the price of a component: its area over the corners of its
+  /// boundary, at least 4), while the areas given away add up to at most
+  /// `budget` pixels; `changed` gets the number of pixels whose category
+  /// changed (exact: a pixel given away and back again does not count).
+  Label_grid clean(double budget, std::size_t& changed) const {
+    Label_grid out = grid_;
+    changed = 0;
+    const std::size_t count = area_.size();
+    if (budget < 1 || count < 2) return out;
+    std::vector<double> area = area_, corners = corners_;
+    std::vector<std::vector<std::pair<std::uint32_t, double>>> shared = shared_;
+    std::vector<std::uint32_t> owner(count);
+    std::iota(owner.begin(), owner.end(), 0u);
+    using Entry = std::pair<double, std::uint32_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    auto price = [&](std::uint32_t c) { return area[c] / std::max(4.0, corners[c]); };
+    for (std::uint32_t c = 0; c < count; ++c)
+      if (small_[c] && area[c] <= budget) queue.emplace(price(c), c);
+    double spent = 0;
     std::vector<std::pair<std::uint32_t, double>> merged;
-    for (const auto& [o, length] : shared[c]) {
-      const std::uint32_t r = detail::find_root(owner, o);
-      if (r == c) continue;
-      auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& e) { return e.first == r; });
-      if (it == merged.end()) merged.emplace_back(r, length);
-      else it->second += length;
+    while (!queue.empty()) {
+      const auto [p, c] = queue.top();
+      queue.pop();
+      if (detail::find_root(owner, c) != c || p != price(c)) continue;
+      if (spent + area[c] > budget) continue;
+      // The neighbour with the longest shared boundary (after earlier merges).
+      merged.clear();
+      for (const auto& [o, length] : shared[c]) {
+        const std::uint32_t r = detail::find_root(owner, o);
+        if (r == c) continue;
+        auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& e) { return e.first == r; });
+        if (it == merged.end()) merged.emplace_back(r, length);
+        else it->second += length;
+      }
+      if (merged.empty()) continue; // the whole image
+      const auto best = std::max_element(merged.begin(), merged.end(), [](const auto& a, const auto& b) {
+        return a.second < b.second || (a.second == b.second && a.first > b.first);
+      });
+      const std::uint32_t to = best->first;
+      owner[c] = to;
+      spent += area[c];
+      area[to] += area[c];
+      if (small_[to]) {
+        for (const auto& e : merged)
+          if (e.first != to) shared[to].push_back(e);
+        corners[to] += std::max(0.0, corners[c] - 2);
+        if (area[to] <= budget) queue.emplace(price(to), to);
+      }
     }
-    if (merged.empty()) continue; // the whole image
-    const auto best = std::max_element(merged.begin(), merged.end(), [](const auto& a, const auto& b) {
-      return a.second < b.second || (a.second == b.second && a.first > b.first);
-    });
-    const std::uint32_t to = best->first;
-    owner[c] = to;
-    spent += area[c];
-    area[to] += area[c];
-    if (small[to]) {
-      for (const auto& e : merged)
-        if (e.first != to) shared[to].push_back(e);
-      corners[to] += std::max(0.0, corners[c] - 2);
-      if (price(to) <= max_price && area[to] <= largest) queue.emplace(price(to), to);
+    for (std::size_t p = 0; p < out.label.size(); ++p) {
+      const std::uint32_t c = category_[detail::find_root(owner, component_[p])];
+      changed += c != out.label[p];
+      out.label[p] = c;
     }
+    return out;
   }
-  // New labels: each pixel takes the category of its component's owner.
-  std::vector<std::uint32_t> category(count);
-  for (std::size_t p = 0; p < n; ++p) category[component[p]] = grid.label[p];
-  std::size_t changed = 0;
-  for (std::size_t p = 0; p < n; ++p) {
-    const std::uint32_t c = category[detail::find_root(owner, component[p])];
-    changed += c != grid.label[p];
-    grid.label[p] = c;
-  }
-  return changed;
-}
+
+private:
+  const Label_grid& grid_;
+  std::vector<std::uint32_t> component_, category_;
+  std::vector<double> area_, corners_;
+  std::vector<char> small_;
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> shared_;
+};
 
 /// A pixel corner (x = column, y = row from the bottom).
 struct Corner {
