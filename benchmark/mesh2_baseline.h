@@ -10,6 +10,9 @@
 //    the four image corners are junctions; the edges are chained into
 //    polylines from junction to junction (a closed loop without junction
 //    starts anywhere).
+//    The corners where a polyline goes straight on are dropped: a straight
+//    run of pixel edges is one constraint segment (exact-boundary mode
+//    included).
 // 2. Simplify (options.simplify_tolerance > 0): all polylines together with
 //    CGAL's Polyline_simplification_2 (squared-distance cost, stop above
 //    tolerance^2 pixels^2), which keeps their endpoints and never makes two
@@ -116,7 +119,14 @@ Mesh mesh2_baseline(const phasemesh::Label_image& image, const Mesh2_options& op
   std::vector<std::vector<P>> lines;
   for (const auto& polyline : trace_boundaries(image)) {
     std::vector<P> line;
-    for (const Corner& c : polyline) line.emplace_back(double(c.first), double(c.second));
+    for (std::size_t k = 0; k < polyline.size(); ++k) {
+      const Corner& c = polyline[k];
+      if (k > 0 && k + 1 < polyline.size()) { // drop c where the run goes straight on
+        const Corner &a = polyline[k - 1], &b = polyline[k + 1];
+        if ((b.first - c.first) * (c.second - a.second) == (b.second - c.second) * (c.first - a.first)) continue;
+      }
+      line.emplace_back(double(c.first), double(c.second));
+    }
     lines.push_back(std::move(line));
   }
   if (options.simplify_tolerance > 0) {
