@@ -12,7 +12,9 @@
 //    within an area budget of (1 - homogeneity) times the image's area:
 //    small components are given to their neighbours, then chain nodes are
 //    removed cheapest first, with the topology of the boundaries kept and no
-//    angle below 60 degrees between boundary segments
+//    angle below 60 degrees between boundary segments; the share of the
+//    budget the cleaning gets follows the price per node at which the
+//    simplification stops
 //    (internal/mesh_image/pixel_boundaries.h, boundary_simplification.h);
 // 2. "triangulate": the simplified boundaries as constraints of CGAL Mesh_2's
 //    Delaunay refinement at the angle floor; under a size bound, the inside
@@ -226,6 +228,7 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
   // (components up to the largest budget a run may get: 4 times the first)
   const mi::Small_components components(labels, std::min(pixels / 2, 4 * (1 - s.homogeneity) * pixels));
 
+  const double first_share = 0.1, speck_weight = 2.0;
   struct Run {
     Mesh mesh;
     double homogeneity_index = 0, budget = 0;
@@ -255,7 +258,7 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
     // 1. Boundaries: the share of the budget that cleaning takes grows while
     // simplification cannot spend the rest.
     mi::Boundary_segments boundary;
-    double share = 0.1;
+    double share = first_share;
     for (int round = 0; round < 3; ++round) {
       std::size_t changed = 0;
       const mi::Label_grid clean = components.clean(budget * share, changed);
@@ -263,8 +266,15 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
       mi::Boundary_simplifier simplifier(chains, 60, s.ax, s.ay);
       boundary = simplifier.simplify(std::max(0.0, budget - double(changed)), 5);
       const double unspent = budget - double(changed) - boundary.area_error;
-      if (unspent <= 0.25 * budget || share >= 1) break;
-      share = std::min(1.0, (double(changed) + 0.9 * unspent) / budget);
+      // Cleaning and simplification should stop at the same price per node:
+      // the components at most `speck_weight` times the simplification's
+      // last price get their share (a speck costs more triangles per node
+      // than a node of a chain), and what simplification leaves unspent.
+      const double wanted = components.area_priced_at_most(speck_weight * boundary.marginal_price) +
+                            (unspent > 0.25 * budget ? 0.9 * unspent : 0);
+      const double next = std::min(0.9, std::max(first_share, wanted / std::max(budget, 1.0)));
+      if (budget <= 0 || std::abs(next - share) < 0.05) break;
+      share = next;
     }
     r.boundary_nodes = boundary.nodes.size();
     if constexpr (measure) {

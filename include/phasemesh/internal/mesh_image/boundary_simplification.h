@@ -48,6 +48,7 @@ struct Boundary_segments {
   std::vector<Corner> nodes;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;
   double area_error = 0; ///< the bound of the pixels that changed side
+  double marginal_price = 0; ///< the priority of the last node removed (0 if none)
 };
 
 class Boundary_simplifier {
@@ -117,7 +118,7 @@ public:
     };
     for (std::uint32_t v = 0; v < b_.nodes.size(); ++v)
       if (!b_.junction[v]) queue.emplace(priority(v), v, version_[v]);
-    double spent = 0;
+    double spent = 0, last_price = 0;
     while (!queue.empty()) {
       const auto [p, v, version] = queue.top();
       queue.pop();
@@ -130,11 +131,13 @@ public:
       if (!removable(v)) continue; // priced again when a neighbour changes
       remove(v);
       spent += c;
+      last_price = p;
       for (std::uint32_t u : {prev_[v], next_[v]})
         if (!b_.junction[u]) queue.emplace(priority(u), u, ++version_[u]);
     }
     Boundary_segments out;
     out.area_error = std::max(0.0, spent);
+    out.marginal_price = last_price;
     std::vector<std::uint32_t> id(b_.nodes.size(), std::uint32_t(-1));
     for (std::uint32_t v = 0; v < b_.nodes.size(); ++v)
       if (alive_[v]) {

@@ -160,6 +160,14 @@ public:
 
   std::size_t number_of_components() const { return area_.size(); }
 
+  /// The area of the components whose price (see clean()) is at most `price`.
+  double area_priced_at_most(double price) const {
+    double area = 0;
+    for (std::size_t c = 0; c < area_.size(); ++c)
+      if (small_[c] && area_[c] / std::max(4.0, corners_[c]) <= price) area += area_[c];
+    return area;
+  }
+
   /// The grid with small components given to their neighbours, cheapest
   /// first (the price of a component: its area over the corners of its
   /// boundary, at least 4), while the areas given away add up to at most
