@@ -249,7 +249,8 @@ inline Quad_cells quad_cells(const Boundary_segments& boundary, double width, do
 /// The working mesh of `boundary` on [0, width] x [0, height] (see the file
 /// comment).
 /// One attempt of build_working_mesh with these cells (none if empty);
-/// false, with the cells whose sides refinement split dropped, if any was.
+/// false, with the cells dropped whose sides refinement split into
+/// triangles below the floor (and their neighbours), if any was.
 inline bool try_working_mesh(const Boundary_segments& boundary, double width, double height,
                              const Triangulation_options& options, Quad_cells& cells, Working_mesh& w) {
   using namespace detail;
@@ -370,19 +371,52 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
     return std::array<Cdt::Vertex_handle, 4>{corner[j * (nx + 1) + i], corner[j * (nx + 1) + i + 1],
                                              corner[(j + 1) * (nx + 1) + i + 1], corner[(j + 1) * (nx + 1) + i]};
   };
-  bool split = false;
+  // A cell whose side refinement split keeps the triangles inside it when
+  // they are within the floor and the bound; otherwise it is dropped, with
+  // its neighbours (so that the attempts converge), and the mesh made again.
+  const double floor = options.min_angle_deg * 3.14159265358979323846 / 180;
+  const double size2 = bounded ? options.max_size * options.max_size : std::numeric_limits<double>::infinity();
+  std::vector<std::vector<Cdt::Face_handle>> inside(nx * ny);
+  std::vector<char> drop(nx * ny, 0);
+  bool again = false;
+  std::size_t kept = 0, bad = 0;
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) {
       if (!cells.kept[j * nx + i]) continue;
+      ++kept;
       const auto c = cell_corners(i, j);
-      for (int k = 0; k < 4; ++k)
-        if (!cdt.is_edge(c[k], c[(k + 1) % 4])) {
-          cells.kept[j * nx + i] = 0;
-          split = true;
-          break;
-        }
+      bool whole = true;
+      for (int k = 0; k < 4; ++k) whole = whole && cdt.is_edge(c[k], c[(k + 1) % 4]);
+      if (whole) continue;
+      // the triangles inside the cell: from its centre, within its sides
+      std::vector<Cdt::Face_handle> stack{
+          cdt.locate(Point((cells.xs[i] + cells.xs[i + 1]) / 2, (cells.ys[j] + cells.ys[j + 1]) / 2))};
+      std::vector<Cdt::Face_handle>& faces = inside[j * nx + i];
+      bool good = true;
+      while (!stack.empty() && good) {
+        const Cdt::Face_handle f = stack.back();
+        stack.pop_back();
+        if (std::find(faces.begin(), faces.end(), f) != faces.end()) continue;
+        faces.push_back(f);
+        const auto [angle, longest] = triangle_quality(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+        good = angle >= floor && longest <= size2 && faces.size() <= 16;
+        for (int k = 0; k < 3; ++k)
+          if (!f->is_constrained(k) && !cdt.is_infinite(f->neighbor(k))) stack.push_back(f->neighbor(k));
+      }
+      if (!good) {
+        ++bad;
+        for (std::size_t b = j > 0 ? j - 1 : 0; b <= std::min(ny - 1, j + 1); ++b)
+          for (std::size_t a = i > 0 ? i - 1 : 0; a <= std::min(nx - 1, i + 1); ++a) drop[b * nx + a] = 1;
+        again = true;
+      }
     }
-  if (split) return false;
+  if (again) {
+    // When many cells fail, more attempts would mostly fail again: none.
+    if (10 * bad > kept) std::fill(cells.kept.begin(), cells.kept.end(), 0);
+    for (std::size_t k = 0; k < nx * ny; ++k)
+      if (drop[k]) cells.kept[k] = 0;
+    return false;
+  }
 
   w = Working_mesh();
   std::map<Cdt::Vertex_handle, Work_mesh::Vertex_index> id;
@@ -400,18 +434,24 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
     if (f->is_in_domain()) add_triangle(f);
   for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i)
-      if (cells.kept[j * nx + i]) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      if (!cells.kept[j * nx + i]) continue;
+      if (inside[j * nx + i].empty()) {
         const auto c = cell_corners(i, j);
         w.mesh.add_face(id[c[0]], id[c[1]], id[c[2]], id[c[3]]);
         ++w.quads_from_cells;
+      } else {
+        for (const Cdt::Face_handle f : inside[j * nx + i]) add_triangle(f);
       }
+    }
   return true;
 }
 
 /// The working mesh of `boundary` on [0, width] x [0, height] (see the file
-/// comment): the quad cells that refinement leaves whole, after up to three
-/// attempts that drop those it split, or none.
+/// comment): the quad cells that refinement leaves whole (or splits into
+/// triangles within the floor and the bound), after up to four attempts
+/// that drop the others with their neighbours, or none when more than a
+/// tenth of the cells fail.
 inline Working_mesh build_working_mesh(const Boundary_segments& boundary, double width, double height,
                                        const Triangulation_options& options) {
   Quad_cells cells;
@@ -419,14 +459,16 @@ inline Working_mesh build_working_mesh(const Boundary_segments& boundary, double
     cells = quad_cells(boundary, width, height, options.cell * options.max_size, options.cell_clearance * options.max_size,
                        options.feature_length * options.max_size, options.open_blocks, options.ax, options.ay);
   Working_mesh w;
-  for (std::size_t attempt = 0; attempt < 8; ++attempt)
+  for (std::size_t attempt = 0; attempt < 4; ++attempt) {
     if (try_working_mesh(boundary, width, height, options, cells, w)) {
       w.attempts = attempt + 1;
       return w;
     }
+    if (std::find(cells.kept.begin(), cells.kept.end(), 1) == cells.kept.end()) break;
+  }
   cells = Quad_cells();
   try_working_mesh(boundary, width, height, options, cells, w);
-  w.attempts = 9;
+  w.attempts = 5;
   return w;
 }
 
