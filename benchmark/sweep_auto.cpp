@@ -2,7 +2,11 @@
 // minscale sweep (issue 8: it should stay within +-30 % from 1,000 to
 // 100,000 elements), on ellipses968.png and on OOF2's 5000 x 5000 big.png.
 //
-//   sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...
+//   sweep_auto [--quick] [--repeats N] [--levels K] [--mesh] IMAGE...
+//
+// --mesh: the same for phasemesh's mesh (issue 10) at homogeneity 0.99,
+// over a sweep of max_size from W / 16 down by a factor sqrt(2) per level;
+// the column `minscale` then holds max_size.
 //
 // Prints CSV: image,maxscale,minscale,elements,triangles_equivalent,
 // homogeneity_index,seconds,min_seconds,microseconds_per_element,relative.
@@ -25,12 +29,14 @@
 // phase colour (RGB distance).
 #include <phasemesh/auto_skeleton.h>
 #include <phasemesh/io/read_image.h>
+#include <phasemesh/mesh_image.h>
 #include <phasemesh/skeleton_statistics.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -85,16 +91,18 @@ int main(int argc, char** argv) {
   bool quick = false;
   int repeats = 5;
   std::size_t levels = 64;
+  bool mesh_sweep = false;
   std::vector<std::string> images;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else if (a == "--levels" && i + 1 < argc) levels = std::size_t(std::max(1, std::atoi(argv[++i])));
+    else if (a == "--mesh") mesh_sweep = true;
     else images.push_back(a);
   }
   if (images.empty()) {
-    std::cerr << "usage: sweep_auto [--quick] [--repeats N] [--levels K] IMAGE...\n";
+    std::cerr << "usage: sweep_auto [--quick] [--repeats N] [--levels K] [--mesh] IMAGE...\n";
     return 2;
   }
   const std::size_t most = quick ? 30000 : 100000;
@@ -121,14 +129,19 @@ int main(int argc, char** argv) {
       auto run = [&](double minscale, std::vector<double>& t) {
         Mesh out;
         const auto start = std::chrono::steady_clock::now();
-        phasemesh::auto_skeleton(out, runs, phasemesh::parameters::maxscale(maxscale).minscale(minscale).threshold(0.9));
+        if (mesh_sweep)
+          phasemesh::mesh_image(out, runs, phasemesh::parameters::homogeneity(0.99).max_size(minscale));
+        else
+          phasemesh::auto_skeleton(out, runs, phasemesh::parameters::maxscale(maxscale).minscale(minscale).threshold(0.9));
         t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         return out;
       };
       // Round 1 finds the levels; the other rounds time every level once
       // more, in turn, so that a slow spell of the machine falls on a few
       // runs of different levels instead of on every run of one level.
-      for (double minscale = 20 * unit; minscale >= 1.0 / 16; minscale /= 2) {
+      const double first = mesh_sweep ? double(image.width()) / 16 : 20 * unit;
+      const double factor = mesh_sweep ? std::sqrt(2.0) : 2.0;
+      for (double minscale = first; minscale >= 1.0 / 16; minscale /= factor) {
         times.emplace_back();
         const Mesh mesh = run(minscale, times.back());
         const auto s = phasemesh::skeleton_statistics(mesh, runs);

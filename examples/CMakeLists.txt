@@ -14,7 +14,12 @@ add_executable(auto_skeleton_example auto_skeleton_example.cpp)
 target_link_libraries(auto_skeleton_example PRIVATE phasemesh::io)
 target_compile_definitions(auto_skeleton_example PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
 
+add_executable(mesh_image_example mesh_image_example.cpp)
+target_link_libraries(mesh_image_example PRIVATE phasemesh::io)
+target_compile_definitions(mesh_image_example PRIVATE PHASEMESH_DATA_DIR="${PHASEMESH_DATA_DIR}")
+
 if(BUILD_TESTING)
   add_test(NAME example_grid_skeleton COMMAND grid_skeleton_example)
   add_test(NAME example_auto_skeleton COMMAND auto_skeleton_example)
+  add_test(NAME example_mesh_image COMMAND mesh_image_example)
 endif()

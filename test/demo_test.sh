@@ -12,8 +12,10 @@ python=/usr/bin/python3
 import json, sys, meshio
 work, log = sys.argv[1], open(sys.argv[2]).read().splitlines()
 summaries = [json.loads(l) for l in log if l.startswith("{")]
-assert len(summaries) == 2, summaries
-for name, s in zip(("ellipses484", "small"), summaries):
+assert len(summaries) == 3, summaries
+mesh = summaries[0]
+assert mesh["homogeneity_index"] >= 0.99 and mesh["min_angle_deg"] >= 20 and mesh["max_angle_deg"] <= 150, mesh
+for name, s in zip(("ellipses484_mesh", "ellipses484", "small"), summaries):
     assert s["illegal"] == 0, s
     for ext in ("vtu", "msh", "inp"):
         m = meshio.read("%s/%s.%s" % (work, name, ext))
@@ -21,7 +23,7 @@ for name, s in zip(("ellipses484", "small"), summaries):
         for b in m.cells:
             counts[b.type] = counts.get(b.type, 0) + len(b.data)
         assert len(m.points) == s["nodes"] and counts == {"triangle": s["triangles"], "quad": s["quads"]}, (name, ext)
-assert abs(summaries[1]["elements"] - 329) <= 0.15 * 329, summaries[1]
+assert abs(summaries[2]["elements"] - 329) <= 0.15 * 329, summaries[2]
 PY
 for f in "$work"/*.json; do "$python" -c "import json,sys; json.load(open(sys.argv[1]))" "$f"; done
 for f in "$work"/*.svg; do "$python" -c "import sys,xml.dom.minidom as m; m.parse(sys.argv[1])" "$f"; done
