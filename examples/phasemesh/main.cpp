@@ -49,6 +49,14 @@ int fail(const std::string& reason, int status) {
   return status;
 }
 
+/// Whether --progress VALUE prints progress lines (auto: when stderr is a
+/// terminal).
+bool shows_progress(const std::string& progress) {
+  if (progress != "auto" && progress != "yes" && progress != "no")
+    throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
+  return progress == "yes" || (progress == "auto" && isatty(2));
+}
+
 /// The Units named by --units.
 phasemesh::Units units_of(const std::string& units) {
   if (units == "pixel") return phasemesh::Units::pixel;
@@ -182,8 +190,7 @@ struct Auto_command {
     if (!step_pictures.empty() && !std::filesystem::is_directory(step_pictures))
       throw phasemesh::Invalid_parameter("--step-pictures " + step_pictures + " is not an existing folder");
     const phasemesh::Units u = units_of(units);
-    if (progress != "auto" && progress != "yes" && progress != "no")
-      throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
+    const bool show = shows_progress(progress);
     const phasemesh::Label_image labels = image.read();
     const phasemesh::Domain domain = phasemesh::domain_of(labels);
     const auto defaults = phasemesh::default_auto_scales(domain, u);
@@ -194,7 +201,7 @@ struct Auto_command {
     const auto parameters = np::maxscale(max_scale).minscale(min_scale).threshold(threshold).units(u).random_seed(seed);
     Mesh mesh;
     Progress_visitor visitor;
-    visitor.show = progress == "yes" || (progress == "auto" && isatty(2));
+    visitor.show = show;
     visitor.pictures = !step_pictures.empty();
     visitor.image = &labels;
     visitor.runs = &runs;
@@ -255,8 +262,7 @@ struct Mesh_command {
     const phasemesh::Svg_options svg = picture.svg();
     outputs.check();
     const phasemesh::Units u = units_of(units);
-    if (progress != "auto" && progress != "yes" && progress != "no")
-      throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
+    const bool show = shows_progress(progress);
     const phasemesh::Label_image labels = image.read();
     const phasemesh::Category_runs runs(labels);
     namespace np = phasemesh::parameters;
@@ -267,7 +273,6 @@ struct Mesh_command {
                                 .units(u)
                                 .random_seed(seed);
     Mesh mesh;
-    const bool show = progress == "yes" || (progress == "auto" && isatty(2));
     // seconds: the stages alone (the progress lines' measurements excluded)
     const double seconds = show ? phasemesh::mesh_image(mesh, runs, parameters.visitor(Mesh_progress_visitor())).seconds
                                 : phasemesh::mesh_image(mesh, runs, parameters).seconds;

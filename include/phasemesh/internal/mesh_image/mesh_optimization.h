@@ -101,10 +101,8 @@ public:
       std::size_t flipped = 0;
       for (auto e : m_.edges()) {
         const H h = m_.halfedge(e);
-        if (m_.is_border(e) || w_.is_constrained(m_.source(h), m_.target(h))) continue;
-        const H o = m_.opposite(h);
-        if (m_.degree(m_.face(h)) != 3 || m_.degree(m_.face(o)) != 3) continue;
-        const V a = m_.source(h), b = m_.target(h), c = m_.target(m_.next(h)), d = m_.target(m_.next(o));
+        V a, b, c, d;
+        if (!triangle_pair(h, a, b, c, d)) continue;
         const double before = std::min(quality(P(a), P(b), P(c)), quality(P(b), P(a), P(d)));
         const double after = std::min(quality(P(c), P(d), P(b)), quality(P(d), P(c), P(a)));
         if (after > before * (1 + 1e-9) && acceptable(after)) {
@@ -149,10 +147,8 @@ public:
     };
     for (auto e : m_.edges()) {
       const H h = m_.halfedge(e);
-      if (m_.is_border(e) || w_.is_constrained(m_.source(h), m_.target(h))) continue;
-      const H o = m_.opposite(h);
-      if (m_.degree(m_.face(h)) != 3 || m_.degree(m_.face(o)) != 3) continue;
-      const V a = m_.source(h), b = m_.target(h), c = m_.target(m_.next(h)), d = m_.target(m_.next(o));
+      V a, b, c, d;
+      if (!triangle_pair(h, a, b, c, d)) continue;
       const Point q[4] = {P(a), P(d), P(b), P(c)}; // the quad, counter-clockwise
       double worst = 0;
       bool ok = true;
@@ -182,6 +178,20 @@ public:
 
 private:
   const Point& P(V v) const { return m_.point(v); }
+
+  /// Whether h's edge is not a boundary and lies between two triangles:
+  /// then a, b are its source and target, c and d the far corners of h's
+  /// face and of the opposite one.
+  bool triangle_pair(H h, V& a, V& b, V& c, V& d) const {
+    if (m_.is_border(m_.edge(h)) || w_.is_constrained(m_.source(h), m_.target(h))) return false;
+    const H o = m_.opposite(h);
+    if (m_.degree(m_.face(h)) != 3 || m_.degree(m_.face(o)) != 3) return false;
+    a = m_.source(h);
+    b = m_.target(h);
+    c = m_.target(m_.next(h));
+    d = m_.target(m_.next(o));
+    return true;
+  }
   Node_kind kind(V v) const { return w_.kind[std::size_t(v)]; }
   double length2(H h) const { return CGAL::squared_distance(P(m_.source(h)), P(m_.target(h))); }
 
