@@ -1,6 +1,7 @@
-// phasemesh/internal/mesh_image/boundary_simplification.h -- the third stage
-// of mesh_image (phasemesh/mesh_image.h): the traced chains simplified under
-// an area budget, with their topology kept and no sharp angle made.
+// phasemesh/internal/mesh_image/boundary_simplification.h -- the second half
+// of stage 1 ("boundaries") of mesh_image (phasemesh/mesh_image.h): the
+// traced chains simplified under an area budget, with their topology kept
+// and no sharp angle made.
 //
 // A chain node that is not a junction can be removed: its two neighbours are
 // then joined by a straight segment. What that costs is the area between the

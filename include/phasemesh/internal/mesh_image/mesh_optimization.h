@@ -1,6 +1,7 @@
-// phasemesh/internal/mesh_image/mesh_optimization.h -- the fifth stage of
-// mesh_image (phasemesh/mesh_image.h): fewer and better triangles, without
-// ever going below the angle floor or above the size bound.
+// phasemesh/internal/mesh_image/mesh_optimization.h -- stages 3 ("optimize")
+// and 4 ("quads") of mesh_image (phasemesh/mesh_image.h): fewer and better
+// triangles, without ever going below the angle floor or above the size
+// bound, then pairs of them joined into quads.
 //
 // Delaunay refinement inserts more points than a mesh of its quality needs.
 // Rounds of three local operations take them out, each done only when every
@@ -16,7 +17,11 @@
 //   raises the smallest angle around it.
 // Every test is on the triangles an operation makes, so whatever the mesh
 // satisfied before (angles, sizes, orientation, conformity to the
-// boundaries) it satisfies after.
+// boundaries) it satisfies after. Smoothing visits the free nodes in an
+// order drawn from the seed.
+// recombine() then joins pairs of triangles across an edge that is not a
+// boundary into quads with every angle within [30, 150] degrees, the
+// squarest first.
 #ifndef PHASEMESH_INTERNAL_MESH_IMAGE_MESH_OPTIMIZATION_H
 #define PHASEMESH_INTERNAL_MESH_IMAGE_MESH_OPTIMIZATION_H
 

@@ -1,7 +1,7 @@
-// phasemesh/internal/mesh_image/pixel_boundaries.h -- the first two stages of
-// mesh_image (phasemesh/mesh_image.h): the label grid cleaned of small
-// components under an area budget, and its phase boundaries traced into
-// chains of pixel corners.
+// phasemesh/internal/mesh_image/pixel_boundaries.h -- the first half of stage
+// 1 ("boundaries") of mesh_image (phasemesh/mesh_image.h): the label grid
+// cleaned of small components under an area budget, and its phase
+// boundaries traced into chains of pixel corners.
 //
 // Labels: one category per pixel, row j from the bottom (Category_runs'
 // rows), stored densely.

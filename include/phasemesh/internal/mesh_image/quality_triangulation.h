@@ -1,22 +1,29 @@
-// phasemesh/internal/mesh_image/quality_triangulation.h -- the fourth stage of
-// mesh_image (phasemesh/mesh_image.h): a triangulation of the image's
-// rectangle whose edges include the simplified boundaries, with every angle
-// at least the floor and every edge at most the size bound, and as few
-// triangles as this stage knows how to make.
+// phasemesh/internal/mesh_image/quality_triangulation.h -- stage 2
+// ("triangulate") of mesh_image (phasemesh/mesh_image.h): a mesh of the
+// image's rectangle whose edges include the simplified boundaries, with every
+// triangle angle at least the floor and every edge at most the size bound.
 //
-// 1. Delaunay refinement (CGAL Mesh_2): the boundary segments are the
-//    constraints of a constrained Delaunay triangulation, refined by
-//    refine_Delaunay_mesh_2 with the shape bound sin^2(floor + margin) and
-//    the size bound. Ruppert's refinement grades the triangles from the
-//    smallest boundary features outwards by itself.
-// 2. Coarsening: refinement inserts more points than a mesh of that quality
-//    needs. Each point it inserted (not a boundary node) is removed, in
-//    turn, when the constrained Delaunay triangulation of what is left still
-//    has all the triangles it touches within the angle floor and the size
-//    bound; otherwise it is put back. Points inserted on constrained
-//    segments (which refinement splits) are removed the same way, the
-//    segment made whole again.
-// Coordinates are pixels.
+// 1. The boundary segments are the constraints of a constrained Delaunay
+//    triangulation; those longer than `lattice` x max_size (and not on a grid
+//    line) are first cut into equal pieces, since refinement would halve
+//    them.
+// 2. Under a size bound, the inside gets a grid of square quad cells of side
+//    at most `cell` x max_size (quad_cells: the grid lines follow the
+//    axis-parallel boundary segments at least `feature_length` x max_size
+//    long; a cell is dropped near a boundary that is not on its grid lines,
+//    and single cells and spurs are dropped), whose sides are constraints and
+//    whose insides refinement leaves alone (Mesh_2 seeds); and a triangular
+//    lattice of spacing `lattice` x max_size where neither the boundaries nor
+//    the cells are within `clearance` x spacing.
+// 3. Delaunay refinement (CGAL Mesh_2's refine_Delaunay_mesh_2) with the
+//    shape bound sin^2(floor + 0.25 degree) and the size bound: Ruppert's
+//    refinement grades the triangles from the smallest boundary features
+//    outwards by itself. A cell whose side it splits keeps its triangles if
+//    they are within the floor and the bound; otherwise the cell and its
+//    neighbours are dropped and the mesh made again (build_working_mesh).
+// The result, a Working_mesh, holds each node's kind (what the optimizer may
+// do with it) and the constrained edges. Coordinates are those of the frame
+// (pixels, scaled by ax and ay).
 #ifndef PHASEMESH_INTERNAL_MESH_IMAGE_QUALITY_TRIANGULATION_H
 #define PHASEMESH_INTERNAL_MESH_IMAGE_QUALITY_TRIANGULATION_H
 
@@ -74,7 +81,6 @@ struct Working_mesh {
 struct Triangulation_options {
   double min_angle_deg = 20;
   double max_size = 0; ///< pixels; 0: none
-  bool coarsen = true;
   double lattice = 0.95;   ///< lattice spacing / max_size
   double clearance = 0.6;  ///< no lattice point nearer the boundaries (x spacing)
   bool quads = true;       ///< fill the inside with a grid of square quads
