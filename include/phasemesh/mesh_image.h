@@ -255,8 +255,8 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
       start = Clock::now();
       visiting += std::chrono::duration<double>(start - now).count();
     };
-    // 1. Boundaries: the share of the budget that cleaning takes grows while
-    // simplification cannot spend the rest.
+    // 1. Boundaries: cleaning, then simplification with what is left; the
+    // cleaning's share follows the price at which the simplification stops.
     mi::Boundary_segments boundary;
     double share = first_share;
     for (int round = 0; round < 3; ++round) {

@@ -58,15 +58,7 @@ public:
 
   /// sin^2 of the smallest angle of the CCW triangle a, b, c; -1 if it is
   /// not positively oriented or too large.
-  double quality(const Point& a, const Point& b, const Point& c) const {
-    const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-    if (!(area2 > 0)) return -1;
-    const double ab = CGAL::squared_distance(a, b), bc = CGAL::squared_distance(b, c), ca = CGAL::squared_distance(c, a);
-    const double l1 = std::max({ab, bc, ca});
-    if (l1 > size2_) return -1;
-    const double l2 = ab + bc + ca - l1 - std::min({ab, bc, ca});
-    return area2 * area2 / (l1 * l2);
-  }
+  double quality(const Point& a, const Point& b, const Point& c) const { return detail::triangle_quality(a, b, c, size2_); }
   bool acceptable(double q) const { return q >= min_sine2_; }
 
   /// Runs `rounds` rounds of collapses, flips and smoothing.

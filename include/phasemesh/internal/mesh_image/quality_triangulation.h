@@ -106,16 +106,18 @@ using Tfb = CGAL::Delaunay_mesh_face_base_2<Tk>;
 using Ttds = CGAL::Triangulation_data_structure_2<Tvb, Tfb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Tk, Ttds, CGAL::Exact_predicates_tag>;
 
-/// The smallest angle of a triangle (radians) and its longest squared edge.
-inline std::pair<double, double> triangle_quality(const Tk::Point_2& a, const Tk::Point_2& b, const Tk::Point_2& c) {
+/// sin^2 of the smallest angle of the triangle a, b, c (counter-clockwise),
+/// or -1 if it is not positively oriented or has an edge longer than
+/// sqrt(size2). (The shared measure of the triangulation and the optimizer.)
+template <class Point>
+double triangle_quality(const Point& a, const Point& b, const Point& c, double size2) {
+  const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+  if (!(area2 > 0)) return -1;
   const double ab = CGAL::squared_distance(a, b), bc = CGAL::squared_distance(b, c), ca = CGAL::squared_distance(c, a);
-  const double cross = std::abs((b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x()));
-  // sin of the angle at each corner = cross / (product of its two sides)
-  const double sa = cross / std::sqrt(ab * ca), sb = cross / std::sqrt(ab * bc), sc = cross / std::sqrt(bc * ca);
-  // the smallest angle is opposite the shortest side, and below 90 degrees
-  const double shortest = std::min({ab, bc, ca});
-  const double s = shortest == bc ? sa : shortest == ca ? sb : sc;
-  return {std::asin(std::min(1.0, s)), std::max({ab, bc, ca})};
+  const double l1 = std::max({ab, bc, ca});
+  if (l1 > size2) return -1;
+  const double l2 = ab + bc + ca - l1 - std::min({ab, bc, ca});
+  return area2 * area2 / (l1 * l2);
 }
 
 } // namespace detail
@@ -380,7 +382,7 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
   // A cell whose side refinement split keeps the triangles inside it when
   // they are within the floor and the bound; otherwise it is dropped, with
   // its neighbours (so that the attempts converge), and the mesh made again.
-  const double floor = options.min_angle_deg * 3.14159265358979323846 / 180;
+  const double min_sine2 = std::pow(std::sin(options.min_angle_deg * 3.14159265358979323846 / 180), 2);
   const double size2 = bounded ? options.max_size * options.max_size : std::numeric_limits<double>::infinity();
   std::vector<std::vector<Cdt::Face_handle>> inside(nx * ny);
   std::vector<char> drop(nx * ny, 0);
@@ -404,8 +406,8 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
         stack.pop_back();
         if (std::find(faces.begin(), faces.end(), f) != faces.end()) continue;
         faces.push_back(f);
-        const auto [angle, longest] = triangle_quality(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-        good = angle >= floor && longest <= size2 && faces.size() <= 16;
+        good = triangle_quality(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point(), size2) >= min_sine2 &&
+               faces.size() <= 16;
         for (int k = 0; k < 3; ++k)
           if (!f->is_constrained(k) && !cdt.is_infinite(f->neighbor(k))) stack.push_back(f->neighbor(k));
       }
