@@ -7,17 +7,23 @@
 //  2. every face is a triangle or a quadrilateral;
 //  3. every node lies in [0, W] x [0, H];
 //  4. no illegal element (phasemesh/legality.h): faces are counter-clockwise,
-//     triangles have positive area, quads are strictly convex;
+//     triangles have positive area, quads are strictly convex; skipped when
+//     illegal_elements_allowed(true) is given (the structural check that
+//     read_skeleton_json makes: an illegal skeleton is still a skeleton, one
+//     that fix_illegal_elements repairs);
 //  5. the border is one cycle and each border segment lies on one side of the
 //     domain;
 //  6. the elements tile the domain: the sum of element areas is W * H, exactly
-//     under a kernel with exact number type, within a relative 1e-9 otherwise;
+//     under a kernel with exact number type, within a relative 1e-9 otherwise
+//     (with legal elements, 1-6 together mean that the elements neither
+//     overlap nor leave a hole);
 //  7. if v:mobility exists, every node's mobility is the one its exact
 //     coordinates give (edge nodes slide on their side, corners are fixed).
 // "Pinned nodes did not move" and "same seed, same mesh" compare two meshes
 // and are checked by the tests around each modifier call.
 //
-// Named parameters: geom_traits, vertex_point_map.
+// Named parameters: geom_traits, vertex_point_map, illegal_elements_allowed
+// (default false).
 #ifndef PHASEMESH_IS_VALID_SKELETON_H
 #define PHASEMESH_IS_VALID_SKELETON_H
 
@@ -75,8 +81,9 @@ Skeleton_check check_skeleton(const Mesh& mesh, const Domain& domain,
       return fail("node ", std::size_t(v), " at (", CGAL::to_double(p.x()), ", ",
                   CGAL::to_double(p.y()), ") is outside the domain");
   }
-  for (auto f : faces(mesh))
-    if (is_illegal_element(f, mesh, np)) return fail("element ", std::size_t(f), " is illegal");
+  if (!parameters::choose_parameter(parameters::get_parameter(np, internal_np::illegal_elements_allowed), false))
+    for (auto f : faces(mesh))
+      if (is_illegal_element(f, mesh, np)) return fail("element ", std::size_t(f), " is illegal");
 
   std::size_t border_cycles = 0;
   for (auto h : halfedges(mesh)) {

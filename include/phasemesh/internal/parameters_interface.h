@@ -16,6 +16,9 @@ PHASEMESH_add_named_parameter(arrangement_t, arrangement, arrangement)
 PHASEMESH_add_named_parameter(vertex_pinned_t, vertex_pinned, vertex_pinned_map)
 PHASEMESH_add_named_parameter(vertex_mobility_t, vertex_mobility, vertex_mobility_map)
 
+// Skeleton checks (phasemesh/is_valid_skeleton.h)
+PHASEMESH_add_named_parameter(illegal_elements_allowed_t, illegal_elements_allowed, illegal_elements_allowed)
+
 // Refinement (phasemesh/refine.h)
 PHASEMESH_add_named_parameter(refinement_targets_t, refinement_targets, refinement_targets)
 PHASEMESH_add_named_parameter(divider_t, divider, divider)

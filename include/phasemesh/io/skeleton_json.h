@@ -22,6 +22,14 @@
 // that do not form a valid polygon mesh, or boundaries that differ from the
 // geometry; File_error if the file cannot be read.
 //
+// By default (Skeleton_reading::checked) the mesh read must also be a
+// skeleton: check_skeleton with illegal_elements_allowed(true) holds (no
+// unused node, at least one element, one border along the domain's sides,
+// the elements' areas summing to W * H), and the Format_error names the first
+// problem. Illegal elements are accepted, since fix_illegal_elements is there
+// to repair them. Skeleton_reading::raw skips that check, for callers who
+// want to examine a broken file themselves.
+//
 // Writing (write_skeleton_json) numbers the nodes and elements in the order of
 // the mesh, prints coordinates as the nearest doubles in shortest round-trip
 // form (exact for coordinates that are doubles), and derives the boundaries.
@@ -34,6 +42,7 @@
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/io/read_file.h>
 #include <phasemesh/internal/io/write_file.h>
+#include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/skeleton.h>
 #include <phasemesh/version.h>
 
@@ -56,6 +65,12 @@
 #include <vector>
 
 namespace phasemesh {
+
+/// Whether read_skeleton_json checks that the mesh it reads is a skeleton.
+enum class Skeleton_reading {
+  checked, ///< check_skeleton, illegal elements allowed (the default)
+  raw      ///< the format only
+};
 
 /// What a skeleton file says besides the mesh.
 struct Skeleton_file_info {
@@ -136,7 +151,8 @@ inline std::size_t json_index(const nlohmann::json& value, std::size_t limit,
 
 /// Reads a skeleton from JSON text (see the file comment).
 template <class Mesh>
-Skeleton_file_info read_skeleton_json(std::istream& in, Mesh& mesh) {
+Skeleton_file_info read_skeleton_json(std::istream& in, Mesh& mesh,
+                                      Skeleton_reading reading = Skeleton_reading::checked) {
   using Point = typename Mesh::Point;
   using Kernel = typename CGAL::Kernel_traits<Point>::Kernel;
   using FT = typename Kernel::FT;
@@ -252,18 +268,24 @@ Skeleton_file_info read_skeleton_json(std::istream& in, Mesh& mesh) {
                            "\" is not the chain of border segments on that side");
     }
   }
+  if (reading == Skeleton_reading::checked) {
+    const Skeleton_check check =
+        check_skeleton(result, info.domain, parameters::illegal_elements_allowed(true));
+    if (!check) throw Format_error("skeleton file: not a skeleton: " + check.problem);
+  }
   mesh = std::move(result);
   return info;
 }
 
 /// Reads a skeleton from a JSON file (see the file comment).
 template <class Mesh>
-Skeleton_file_info read_skeleton_json(const std::string& path, Mesh& mesh) {
+Skeleton_file_info read_skeleton_json(const std::string& path, Mesh& mesh,
+                                      Skeleton_reading reading = Skeleton_reading::checked) {
   const std::vector<unsigned char> bytes = internal::read_file_bytes(path);
   std::string text(bytes.begin(), bytes.end());
   std::istringstream in(text);
   try {
-    return read_skeleton_json(in, mesh);
+    return read_skeleton_json(in, mesh, reading);
   } catch (const Format_error& e) {
     throw Format_error(path + ": " + e.what());
   }
