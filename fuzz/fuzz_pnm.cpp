@@ -2,5 +2,5 @@
 #include "fuzz_image.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return fuzz_image(data, size, phasemesh::internal::decode_pnm);
+  return fuzz_image(data, size, [](const std::uint8_t* d, std::size_t n, auto& sink) { phasemesh::internal::decode_pnm(d, n, sink); });
 }

@@ -10,11 +10,12 @@
 #define PHASEMESH_INTERNAL_IO_PNM_READER_H
 
 #include <phasemesh/exceptions.h>
-#include <phasemesh/internal/io/raw_image.h>
+#include <phasemesh/internal/io/image_rows.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace phasemesh {
 namespace internal {
@@ -23,59 +24,80 @@ class Pnm_decoder {
 public:
   Pnm_decoder(const unsigned char* data, std::size_t size) : data_(data), size_(size) {}
 
-  Raw_image decode() {
+  template <class Sink>
+  void decode(Sink& sink) {
     if (size_ < 2 || data_[0] != 'P' || data_[1] < '1' || data_[1] > '6')
       throw Format_error("not a PNM file (expected P1 to P6)");
     const int kind = data_[1] - '0';
     position_ = 2;
-    Raw_image image;
-    image.width = header_number("width");
-    image.height = header_number("height");
-    check_decoded_size("PNM", image.width, image.height, size_);
+    Image_layout layout;
+    layout.width = header_number("width");
+    layout.height = header_number("height");
+    check_decoded_size("PNM", layout.width, layout.height, size_);
     const bool bitmap = kind == 1 || kind == 4;
-    image.max_value = bitmap ? 1u : unsigned(header_number("maxval"));
-    if (image.max_value < 1 || image.max_value > 65535)
-      throw Format_error("PNM maxval " + std::to_string(image.max_value) +
-                         " is out of range [1, 65535]");
-    image.channels = (kind == 3 || kind == 6) ? 3u : 1u;
-    const std::size_t count = image.width * image.height * image.channels;
-    image.samples.resize(count);
+    const std::size_t max_value = bitmap ? 1u : header_number("maxval");
+    if (max_value < 1 || max_value > 65535)
+      throw Format_error("PNM maxval " + std::to_string(max_value) + " is out of range [1, 65535]");
+    layout.max_value = double(max_value);
+    layout.channels = (kind == 3 || kind == 6) ? 3u : 1u;
+    const std::size_t per_row = layout.width * layout.channels;
+    auto too_large = [&](std::size_t v) {
+      return Format_error("PNM sample " + std::to_string(v) + " exceeds maxval " + std::to_string(max_value));
+    };
     if (kind <= 3) {
-      for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t v = kind == 1 ? plain_bit() : header_number("sample");
-        if (v > image.max_value)
-          throw Format_error("PNM sample " + std::to_string(v) + " exceeds maxval " +
-                             std::to_string(image.max_value));
-        image.samples[k] = std::uint16_t(kind == 1 ? 1 - v : v); // PBM: 1 is black
+      sink.start(layout);
+      std::vector<std::uint16_t> row(per_row);
+      for (std::size_t y = 0; y < layout.height; ++y) {
+        for (std::size_t k = 0; k < per_row; ++k) {
+          const std::size_t v = kind == 1 ? plain_bit() : header_number("sample");
+          if (v > max_value) throw too_large(v);
+          row[k] = std::uint16_t(kind == 1 ? 1 - v : v); // PBM: 1 is black
+        }
+        sink.row(y, static_cast<const std::uint16_t*>(row.data()));
       }
-      return image;
+      return;
     }
     // Binary rasters start after exactly one whitespace character.
     if (position_ >= size_ || !is_space(data_[position_]))
       throw Format_error("PNM header must end with one whitespace character");
     ++position_;
     if (kind == 4) {
-      const std::size_t row_bytes = (image.width + 7) / 8;
-      need(row_bytes * image.height);
-      for (std::size_t y = 0; y < image.height; ++y)
-        for (std::size_t x = 0; x < image.width; ++x) {
-          const unsigned char byte = data_[position_ + y * row_bytes + x / 8];
-          const unsigned bit = (byte >> (7 - x % 8)) & 1u;
-          image.samples[y * image.width + x] = std::uint16_t(1 - bit);
-        }
-      return image;
+      const std::size_t row_bytes = (layout.width + 7) / 8;
+      need(row_bytes * layout.height);
+      sink.start(layout);
+      std::vector<std::uint8_t> row(layout.width);
+      for (std::size_t y = 0; y < layout.height; ++y) {
+        const unsigned char* bits = data_ + position_ + y * row_bytes;
+        for (std::size_t x = 0; x < layout.width; ++x)
+          row[x] = std::uint8_t(1 - ((bits[x / 8] >> (7 - x % 8)) & 1u));
+        sink.row(y, static_cast<const std::uint8_t*>(row.data()));
+      }
+      return;
     }
-    const std::size_t bytes_per_sample = image.max_value > 255 ? 2 : 1;
-    need(count * bytes_per_sample);
+    const std::size_t bytes_per_sample = max_value > 255 ? 2 : 1;
+    need(per_row * layout.height * bytes_per_sample);
+    sink.start(layout);
     const unsigned char* p = data_ + position_;
-    for (std::size_t k = 0; k < count; ++k) {
-      const unsigned v = bytes_per_sample == 2 ? (unsigned(p[2 * k]) << 8) | p[2 * k + 1] : p[k];
-      if (v > image.max_value)
-        throw Format_error("PNM sample " + std::to_string(v) + " exceeds maxval " +
-                           std::to_string(image.max_value));
-      image.samples[k] = std::uint16_t(v);
+    if (bytes_per_sample == 1) {
+      for (std::size_t y = 0; y < layout.height; ++y) {
+        const std::uint8_t* row = p + y * per_row;
+        if (max_value < 255)
+          for (std::size_t k = 0; k < per_row; ++k)
+            if (row[k] > max_value) throw too_large(row[k]);
+        sink.row(y, row);
+      }
+      return;
     }
-    return image;
+    std::vector<std::uint16_t> row(per_row);
+    for (std::size_t y = 0; y < layout.height; ++y) {
+      const unsigned char* bytes = p + 2 * y * per_row;
+      for (std::size_t k = 0; k < per_row; ++k) {
+        const unsigned v = (unsigned(bytes[2 * k]) << 8) | bytes[2 * k + 1];
+        if (v > max_value) throw too_large(v);
+        row[k] = std::uint16_t(v);
+      }
+      sink.row(y, static_cast<const std::uint16_t*>(row.data()));
+    }
   }
 
 private:
@@ -131,8 +153,10 @@ private:
   std::size_t position_ = 0;
 };
 
-inline Raw_image decode_pnm(const unsigned char* data, std::size_t size) {
-  return Pnm_decoder(data, size).decode();
+/// Decodes a Netpbm file into `sink` (image_rows.h), row by row.
+template <class Sink>
+void decode_pnm(const unsigned char* data, std::size_t size, Sink& sink) {
+  Pnm_decoder(data, size).decode(sink);
 }
 
 } // namespace internal
