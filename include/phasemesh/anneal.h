@@ -14,7 +14,8 @@
 //
 // Named parameters: node_targets (Node_targets::all_nodes()),
 // acceptance_criterion (Acceptance_criterion::average_energy(0.3)),
-// temperature (0), delta (1.0 pixel), iteration_control
+// temperature (0), delta (1.0 pixel; at most anneal_max_delta: the image's
+// larger side in pixels, or 1000), iteration_control
 // (Iteration_control::fixed(5)), random_seed (0: the same seed gives the same
 // mesh), geom_traits. Writes f:homogeneity, f:category and f:shape_energy.
 // Throws Invalid_parameter (the mesh untouched) for parameters out of range.
@@ -26,6 +27,12 @@
 
 namespace phasemesh {
 
+/// The widest Gaussian step anneal takes, in pixels: the image's larger side,
+/// or 1000 on an image smaller than that.
+inline double anneal_max_delta(const Domain& domain) {
+  return std::max(1000.0, double(std::max(domain.pixels_x, domain.pixels_y)));
+}
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
@@ -33,6 +40,11 @@ Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
   using FT = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel::FT;
   return internal::run_node_mover("anneal", mesh, runs, np, true, [&](auto& mover, internal::Random& random, const auto& p) {
     if (!(p.delta > 0) || !std::isfinite(p.delta)) throw Invalid_parameter("delta must be a finite number > 0 (pixels)");
+    const double limit = anneal_max_delta(runs.domain());
+    if (p.delta > limit)
+      throw Invalid_parameter("delta must be at most " + std::to_string(std::llround(limit)) +
+                              " pixels here (the image's larger side, or 1000 on a smaller image): a wider "
+                              "step only leaves the image, at a cost that grows with the step");
     const double dx = p.delta * runs.domain().pixel_width(), dy = p.delta * runs.domain().pixel_height();
     return [&mover, &random, &mesh, dx, dy](auto v) {
       using Moves = typename std::decay_t<decltype(mover)>::Moves;

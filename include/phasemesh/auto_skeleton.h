@@ -34,10 +34,11 @@
 //
 // Named parameters:
 // - maxscale: double > 0, the largest element size, in `units`; default
-//   60 W / 484 (the paper's 60 pixels on its 484-pixel-wide images, scaled
-//   to the image's width W in those units);
+//   60 S / 484 (the paper's 60 pixels on its 484 x 484 images, scaled to
+//   S = sqrt(W H), the geometric mean of the image's sides in those units;
+//   default_auto_scales);
 // - minscale: double in (0, maxscale], the size at which refinement stops;
-//   default 20 W / 484 (at least 1/16 pixel, at most maxscale); it must be at
+//   default 20 S / 484 (at least 1/16 pixel, at most maxscale); it must be at
 //   least 1/16 of a pixel (finer refinement is refused rather than allowed
 //   to exhaust memory);
 // - threshold: double in (0, 1], the homogeneity below which an element is
@@ -188,12 +189,17 @@ inline Auto_grid auto_grid(const Domain& domain, double maxscale, double minscal
 }
 
 /// The default scales of auto_skeleton for `domain` in `units`: maxscale =
-/// 60 W / 484 and minscale = 20 W / 484 (W the domain's width in those
-/// units), minscale raised to 1/16 pixel on images narrower than 25 pixels.
+/// 60 S / 484 and minscale = 20 S / 484, S = sqrt(W H) the geometric mean of
+/// the domain's sides in those units (the width W on a square image: the
+/// paper's 60 and 20 pixels on its 484 x 484 images), minscale raised to 1/16
+/// pixel on images smaller than 25 pixels. The mean rather than the width
+/// alone, so that a long thin image does not get elements a fraction of its
+/// long side's pixels wide (a 1 x 20,000 image would get 1.45 million).
 inline std::pair<double, double> default_auto_scales(const Domain& domain, Units units) {
   const Domain_extent e = extent_in(domain, units);
-  const double maxscale = 60.0 * e.x / 484.0;
-  return {maxscale, std::min(maxscale, std::max(20.0 * e.x / 484.0, e.pixel / 16))};
+  const double side = std::sqrt(e.x * e.y);
+  const double maxscale = 60.0 * side / 484.0;
+  return {maxscale, std::min(maxscale, std::max(20.0 * side / 484.0, e.pixel / 16))};
 }
 
 namespace internal {

@@ -43,13 +43,30 @@ struct Domain {
   friend bool operator!=(const Domain& a, const Domain& b) { return !(a == b); }
 };
 
-/// Throws Invalid_parameter unless `width` and `height` are finite and positive.
+/// The range of physical lengths phasemesh accepts for a domain's sides and
+/// its pixels' sides: [1e-30, 1e30]. Within it every area, energy and
+/// squared length phasemesh computes in doubles stays far from overflow and
+/// underflow (the fourth power of a length stays within 1e+-120), so the
+/// mesh does not depend on the unit; outside it a size is refused.
+constexpr double min_physical_length = 1e-30;
+constexpr double max_physical_length = 1e30;
+
+/// Throws Invalid_parameter unless `width` and `height` are finite and in
+/// [min_physical_length, max_physical_length].
 inline void check_physical_size(double width, double height) {
   if (!(std::isfinite(width) && std::isfinite(height) && width > 0 && height > 0)) {
     std::ostringstream s;
     s.precision(17);
     s << "invalid physical size " << width << " x " << height
       << ": width and height must be finite and positive";
+    throw Invalid_parameter(s.str());
+  }
+  if (!(width >= min_physical_length && width <= max_physical_length && height >= min_physical_length &&
+        height <= max_physical_length)) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "invalid physical size " << width << " x " << height << ": width and height must be in ["
+      << min_physical_length << ", " << max_physical_length << "]; choose another unit";
     throw Invalid_parameter(s.str());
   }
 }
@@ -70,6 +87,14 @@ inline void check_pixel_counts(std::size_t nx, std::size_t ny) {
 inline void check_domain(const Domain& d) {
   check_physical_size(d.width, d.height);
   check_pixel_counts(d.pixels_x, d.pixels_y);
+  if (!(d.pixel_width() >= min_physical_length && d.pixel_height() >= min_physical_length)) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "invalid physical size " << d.width << " x " << d.height << " for " << d.pixels_x << " x "
+      << d.pixels_y << " pixels: a pixel's sides must be at least " << min_physical_length
+      << "; choose another unit";
+    throw Invalid_parameter(s.str());
+  }
 }
 
 /// The domain of an image: any model of ImageSamplingTraits.

@@ -82,9 +82,11 @@ public:
 
   /// Sets the physical size of the whole image (pixels may become
   /// non-square). Throws Invalid_parameter, leaving the image unchanged,
-  /// unless both are finite and positive.
+  /// unless the domain it makes passes check_domain (both finite, in
+  /// [min_physical_length, max_physical_length], pixels at least
+  /// min_physical_length on a side).
   void set_physical_size(double width, double height) {
-    check_physical_size(width, height);
+    check_domain(Domain{width, height, width_, height_});
     physical_width_ = width;
     physical_height_ = height;
   }
