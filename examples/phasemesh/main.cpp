@@ -57,6 +57,12 @@ bool shows_progress(const std::string& progress) {
   return progress == "yes" || (progress == "auto" && isatty(2));
 }
 
+/// The file a --targets selected...:FILE names, or "".
+std::string selection_file(const std::string& targets) {
+  const std::size_t colon = targets.find(':');
+  return colon != std::string::npos && targets.compare(0, 8, "selected") == 0 ? targets.substr(colon + 1) : "";
+}
+
 /// The Units named by --units.
 phasemesh::Units units_of(const std::string& units) {
   if (units == "pixel") return phasemesh::Units::pixel;
@@ -93,7 +99,7 @@ struct Grid_command {
         {"moderate", phasemesh::Arrangement::moderate},
         {"middling", phasemesh::Arrangement::middling},
         {"anarchic", phasemesh::Arrangement::anarchic}};
-    outputs.check();
+    outputs.check({image.path});
     phasemesh::Arrangement arrangement = phasemesh::Arrangement::moderate;
     if (!triangles.empty()) {
       const auto found = arrangements.find(triangles);
@@ -170,8 +176,8 @@ struct Auto_command {
     auto* c = app.add_subcommand("auto", "the automatic skeleton: grid at maxscale, refinement of heterogeneous "
                                          "elements to minscale, snap refine, rationalize, smooth");
     image.add_to(*c, true);
-    c->add_option("--maxscale", maxscale, "largest element size in --units (default 60 W / 484, W the image width)");
-    c->add_option("--minscale", minscale, "size at which refinement stops (default 20 W / 484)");
+    c->add_option("--maxscale", maxscale, "largest element size in --units (default 60 S / 484, S = sqrt(W H) the mean side of the image)");
+    c->add_option("--minscale", minscale, "size at which refinement stops (default 20 S / 484)");
     c->add_option("--threshold", threshold, "homogeneity below which an element is refined, in (0, 1] (default 0.9)");
     c->add_option("--units", units, "units of the scales: pixel (default), physical or fractional");
     c->add_option("--seed", seed, "random seed of rationalize and smooth (default 0)");
@@ -186,7 +192,7 @@ struct Auto_command {
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
-    outputs.check();
+    outputs.check({image.path});
     if (!step_pictures.empty() && !std::filesystem::is_directory(step_pictures))
       throw phasemesh::Invalid_parameter("--step-pictures " + step_pictures + " is not an existing folder");
     const phasemesh::Units u = units_of(units);
@@ -211,12 +217,14 @@ struct Auto_command {
                                ? phasemesh::auto_skeleton(mesh, runs, parameters.visitor(std::ref(visitor))).seconds
                                : phasemesh::auto_skeleton(mesh, runs, parameters).seconds;
     const auto measures = measure(mesh, runs);
+    std::vector<std::pair<std::string, std::string>> pictures;
+    for (const auto& [name, bytes] : visitor.pngs) {
+      pictures.emplace_back((std::filesystem::path(step_pictures) / name).string(), bytes);
+      check_not_input(pictures.back().first, {image.path});
+    }
     outputs.write([&](const std::string& extension, std::ostream& out) {
       write_mesh(extension, out, mesh, labels, svg);
-    });
-    for (const auto& [name, bytes] : visitor.pngs)
-      phasemesh::internal::write_file_atomically((std::filesystem::path(step_pictures) / name).string(),
-                                                 [&](std::ostream& out) { out << bytes; });
+    }, pictures);
     std::cout << summary(mesh, measures, domain, seconds).dump() << std::endl;
   }
 };
@@ -260,7 +268,7 @@ struct Mesh_command {
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
-    outputs.check();
+    outputs.check({image.path});
     const phasemesh::Units u = units_of(units);
     const bool show = shows_progress(progress);
     const phasemesh::Label_image labels = image.read();
@@ -300,7 +308,10 @@ struct Stats_command {
   }
 
   void run() {
-    if (!csv.empty()) Outputs({"csv"}).check_path(csv);
+    if (!csv.empty()) {
+      Outputs({"csv"}).check_path(csv);
+      check_not_input(csv, {image.path, skeleton});
+    }
     const Skeleton_input in = Skeleton_input::read(skeleton, image);
     const Mesh& mesh = in.mesh;
     const phasemesh::Label_image& labels = in.image;
@@ -308,8 +319,9 @@ struct Stats_command {
     const auto measures = phasemesh::measure_elements(mesh, phasemesh::Category_runs(labels));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!csv.empty())
-      phasemesh::internal::write_file_atomically(csv, [&](std::ostream& out) {
+    if (!csv.empty()) {
+      Output_transaction transaction;
+      transaction.add(csv, [&](std::ostream& out) {
         out << std::setprecision(std::numeric_limits<double>::max_digits10);
         out << "element,area,illegal,homogeneity,dominant_category,shape_energy\n";
         for (std::size_t k = 0; k < measures.size(); ++k) {
@@ -320,6 +332,8 @@ struct Stats_command {
           out << '\n';
         }
       });
+      transaction.commit();
+    }
     std::cout << summary(mesh, measures, in.domain, seconds).dump() << std::endl;
   }
 };
@@ -402,7 +416,7 @@ struct Refine_command {
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
-    outputs.check();
+    outputs.check({image.path, skeleton, selection_file(targets)});
     const phasemesh::Refinement_targets target = parse_targets();
     phasemesh::Refinement_divider d = phasemesh::Refinement_divider::transition_points;
     if (!snap) {
@@ -510,7 +524,7 @@ struct Node_mover_command {
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
-    outputs.check();
+    outputs.check({image.path, skeleton, selection_file(targets)});
     const phasemesh::Node_targets t = which == Which::relax ? phasemesh::Node_targets::all_nodes() : parse_targets();
     const phasemesh::Acceptance_criterion c = parse_acceptance_criterion(criterion, alpha);
     Skeleton_input in = Skeleton_input::read(skeleton, image);
@@ -602,7 +616,7 @@ struct Topology_command {
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
-    outputs.check();
+    outputs.check({image.path, skeleton, selection_file(targets)});
     const phasemesh::Element_targets t = parse_targets();
     const phasemesh::Acceptance_criterion c = parse_acceptance_criterion(criterion, alpha);
     phasemesh::Split_method m = phasemesh::Split_method::geographic;
@@ -661,6 +675,7 @@ int main(int argc, char** argv) {
   using Topology = Topology_command::Which;
   Topology_command split_quads(app, Topology::split_quads), merge_triangles(app, Topology::merge_triangles),
       swap_edges(app, Topology::swap_edges), rationalize(app, Topology::rationalize);
+  signals::install();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -673,6 +688,12 @@ int main(int argc, char** argv) {
     return fail(std::string(e.what()) + " (run with --help for the options)", 2);
   } catch (const phasemesh::Error& e) {
     return fail(e.what(), 1);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory while " + std::string(app.get_subcommands().empty() ? "starting" : "running " + app.get_subcommands()[0]->get_name()) +
+                    ": the mesh or the image needs more memory than the machine gives; use a smaller image "
+                    "(--max-pixels refuses large ones up front) or larger scales (--maxscale, --minscale, "
+                    "--max-size, a lower --homogeneity)",
+                1);
   } catch (const std::exception& e) {
     return fail(std::string("unexpected failure: ") + e.what(), 1);
   }

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -32,6 +33,10 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace phasemesh_tool {
 
@@ -44,6 +49,7 @@ struct Image_options {
   bool labels = false;
   std::optional<double> threshold_grey;
   std::vector<double> size; // W H, or empty
+  std::size_t max_pixels = phasemesh::default_max_read_pixels;
 
   void add_to(CLI::App& app, bool positional, bool with_size = true) {
     if (positional)
@@ -57,17 +63,111 @@ struct Image_options {
     if (with_size)
       app.add_option("--size", size, "physical size W H of the image (default: 1 unit per pixel)")
           ->expected(2);
+    app.add_option("--max-pixels", max_pixels,
+                   "refuse an image of more pixels than this before decoding it (default 2^28 = 268435456)");
   }
 
   phasemesh::Label_image read() const {
     phasemesh::Image_read_options options;
     options.labels = labels;
     options.threshold_grey = threshold_grey;
+    options.max_pixels = max_pixels;
     phasemesh::Label_image image = phasemesh::read_label_image(path, options);
     if (!size.empty()) image.set_physical_size(size[0], size[1]);
     return image;
   }
 };
+
+/// Whether two paths name the same file: the same device and inode when both
+/// exist, the same path once links are followed otherwise.
+inline bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  return phasemesh::internal::resolved_path(a) == phasemesh::internal::resolved_path(b);
+}
+
+namespace signals {
+
+// The temporary files of the running transaction, for the handler of
+// SIGINT, SIGTERM and SIGHUP, which removes them and then dies of the signal.
+// Only async-signal-safe calls happen in the handler.
+constexpr int max_temporaries = 1024;
+inline const char* volatile temporaries[max_temporaries];
+inline volatile std::sig_atomic_t count = 0;
+
+inline void announce(const char* path) {
+  if (count < max_temporaries) {
+    temporaries[count] = path;
+    count = count + 1;
+  }
+}
+
+extern "C" inline void remove_temporaries_and_die(int signal) {
+  for (std::sig_atomic_t k = 0; k < count; ++k) ::unlink(temporaries[k]);
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+
+inline sigset_t handled() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+/// Installs the handler (once, at the start of main).
+inline void install() {
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, remove_temporaries_and_die);
+}
+
+} // namespace signals
+
+/// A set of output files written all or nothing (File_transaction) whose
+/// temporary files a signal removes; the signals wait while the files are
+/// renamed into place.
+class Output_transaction {
+public:
+  Output_transaction() { transaction_.announce_temporaries(signals::announce); }
+  ~Output_transaction() { signals::count = 0; } // before the temporaries go
+
+  template <class Writer>
+  void add(const std::string& path, Writer&& write) {
+    for (const auto& p : paths_)
+      if (same_file(p, path)) throw phasemesh::Invalid_parameter("output " + path + " is also output " + p);
+    transaction_.add(path, std::forward<Writer>(write));
+    paths_.push_back(path);
+  }
+
+  void commit() {
+    const sigset_t set = signals::handled();
+    sigset_t previous;
+    sigprocmask(SIG_BLOCK, &set, &previous);
+    try {
+      transaction_.commit();
+    } catch (...) {
+      sigprocmask(SIG_SETMASK, &previous, nullptr);
+      throw;
+    }
+    signals::count = 0;
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
+  }
+
+private:
+  phasemesh::internal::File_transaction transaction_;
+  std::vector<std::string> paths_;
+};
+
+/// Throws Invalid_parameter if `output` is one of `inputs` (an output must
+/// never replace what the run reads).
+inline void check_not_input(const std::string& output, const std::vector<std::string>& inputs) {
+  for (const auto& in : inputs)
+    if (!in.empty() && same_file(output, in))
+      throw phasemesh::Invalid_parameter("output " + output + " is the input " + in +
+                                         "; write the result to another file");
+}
 
 /// The -o outputs of a subcommand: checked before any work, written to
 /// temporary files, and renamed into place only when all are complete.
@@ -82,14 +182,19 @@ public:
         ->required();
   }
 
-  /// Throws Invalid_parameter for an unknown extension, a repeated path or a
-  /// missing folder.
-  void check() const {
-    std::set<std::string> seen;
-    for (const auto& p : paths_) {
-      check_path(p);
-      if (!seen.insert(std::filesystem::absolute(p).lexically_normal().string()).second)
-        throw phasemesh::Invalid_parameter("output " + p + " is given twice");
+  /// Throws Invalid_parameter for an unknown extension, a missing folder, an
+  /// output given twice (as the same file, links followed) or an output that
+  /// is one of `inputs`.
+  void check(const std::vector<std::string>& inputs) const {
+    for (std::size_t k = 0; k < paths_.size(); ++k) {
+      check_path(paths_[k]);
+      check_not_input(paths_[k], inputs);
+      for (std::size_t m = 0; m < k; ++m)
+        if (same_file(paths_[m], paths_[k]))
+          throw phasemesh::Invalid_parameter(paths_[m] == paths_[k]
+                                                 ? "output " + paths_[k] + " is given twice"
+                                                 : "outputs " + paths_[m] + " and " + paths_[k] +
+                                                       " are the same file");
     }
   }
 
@@ -99,7 +204,7 @@ public:
     if (std::find(allowed_.begin(), allowed_.end(), extension(p)) == allowed_.end())
       throw phasemesh::Invalid_parameter("output " + p + ": unknown extension; use one of " +
                                          allowed_list());
-    const auto parent = std::filesystem::absolute(p).parent_path();
+    const auto parent = phasemesh::internal::resolved_path(p).parent_path();
     if (!std::filesystem::is_directory(parent))
       throw phasemesh::Invalid_parameter("output " + p + ": folder " + parent.string() +
                                          " does not exist");
@@ -107,16 +212,15 @@ public:
       throw phasemesh::Invalid_parameter("output " + p + " is a folder");
   }
 
-  /// Writes every output with write(path extension, stream), then renames
-  /// them all into place; on any failure nothing is left behind.
-  void write(const std::function<void(const std::string&, std::ostream&)>& writer) const {
-    std::vector<std::unique_ptr<phasemesh::internal::Temporary_file>> files;
-    for (const auto& p : paths_) {
-      files.push_back(std::make_unique<phasemesh::internal::Temporary_file>(p));
-      phasemesh::internal::write_temporary(
-          *files.back(), [&](std::ostream& out) { writer(extension(p), out); });
-    }
-    for (auto& f : files) f->commit();
+  /// Writes every output with write(path extension, stream), and every
+  /// (path, bytes) of `extra` (pictures of the steps), then renames them all
+  /// into place; on any failure nothing is changed.
+  void write(const std::function<void(const std::string&, std::ostream&)>& writer,
+             const std::vector<std::pair<std::string, std::string>>& extra = {}) const {
+    Output_transaction transaction;
+    for (const auto& p : paths_) transaction.add(p, [&](std::ostream& out) { writer(extension(p), out); });
+    for (const auto& [path, bytes] : extra) transaction.add(path, [&](std::ostream& out) { out << bytes; });
+    transaction.commit();
   }
 
   static std::string extension(const std::string& path) {
