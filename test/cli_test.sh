@@ -331,5 +331,91 @@ refuse "mesh: max size too small" mesh "$data/small.ppm" --max-size 0.001 -o "$o
 refuse "mesh: unknown units" mesh "$data/small.ppm" --units inches -o "$o"
 refuse "unknown svg fill" grid "$data/small.ppm" --nx 2 --ny 2 -o "$work/out/m.svg" --svg-fill plaid
 
+# --- inputs and outputs a user can trust ---------------------------------
+# Skeleton files that are not skeletons are refused on entry, by every subcommand.
+"$python" - "$m" "$work" <<'PY'
+import json, sys
+base = json.load(open(sys.argv[1])); work = sys.argv[2]
+for key in ("point_boundaries", "edge_boundaries"): base.pop(key)
+def write(name, change):
+    j = json.loads(json.dumps(base)); change(j); json.dump(j, open(work + "/" + name, "w"))
+write("unused_node.json", lambda j: j["nodes"].append([10.5, 10.5]))
+write("hole.json", lambda j: j["elements"].pop(27))
+def overlap(j):
+    n = len(j["nodes"]); j["nodes"] += [[7.5, 7.5], [12.5, 7.5], [12.5, 12.5], [7.5, 12.5]]
+    j["elements"].append([n, n + 1, n + 2, n + 3])
+write("overlap.json", overlap)
+write("no_element.json", lambda j: (j.__setitem__("elements", []), j.__setitem__("nodes", [])))
+PY
+for bad in unused_node hole overlap no_element; do
+  refuse "skeleton that is not one: $bad (stats)" stats --image "$data/small_categories.pgm" --labels --skeleton "$work/$bad.json"
+  refuse "skeleton that is not one: $bad (relax)" relax --image "$data/small_categories.pgm" --labels --skeleton "$work/$bad.json" -o "$o"
+  if grep -q "not a skeleton" "$work/stderr"; then ok; else bad "$bad: message $(cat "$work/stderr")"; fi
+done
+# Bounded work.
+refuse "anneal: delta far wider than the image" anneal $L --skeleton "$m" --delta 1e7 -o "$o"
+refuse "anneal: delta 1e19" anneal $L --skeleton "$m" --delta 1e19 -o "$o"
+refuse "reading limit" grid "$data/small.ppm" --max-pixels 1000 --nx 2 --ny 2 -o "$o"
+if grep -q "22500 pixels.*--max-pixels" "$work/stderr"; then ok; else bad "reading limit message: $(cat "$work/stderr")"; fi
+{ printf 'P5\n1 20000\n255\n'; head -c 20000 /dev/zero | tr '\0' '\377' | head -c 10000; head -c 10000 /dev/zero; } > "$work/thin.pgm"
+out=$("$tool" auto "$work/thin.pgm" -o "$work/thin.json" 2>"$work/err")
+if "$python" -c "import json,sys; s=json.loads(sys.argv[1]); assert 0 < s['elements'] < 20000, s" "$out"; then ok; else bad "auto on 1 x 20000: $out $(cat "$work/err")"; fi
+# Extreme physical sizes and grey thresholds, in the user's terms.
+refuse "size 1e155" grid "$data/small.ppm" --nx 2 --ny 2 --size 1e155 1e155 -o "$o"
+refuse "size 1e-170" grid "$data/small.ppm" --nx 2 --ny 2 --size 1e-170 1e-170 -o "$o"
+refuse "threshold above every grey value" grid "$data/K1_small.pgm" --threshold-grey 256 --nx 2 --ny 2 -o "$o"
+if grep -q "one phase" "$work/stderr"; then ok; else bad "threshold message: $(cat "$work/stderr")"; fi
+refuse "/proc file" grid /proc/self/status --nx 2 --ny 2 -o "$o"
+if grep -q "unsupported image format" "$work/stderr"; then ok; else bad "/proc message: $(cat "$work/stderr")"; fi
+# Out of memory says what ran out.
+# (not under AddressSanitizer, which reserves terabytes of address space)
+if ! ldd "$tool" 2>/dev/null | grep -q libasan; then
+  (ulimit -v 400000; "$tool" grid "$data/big.png" --nx 3000 --ny 3000 -o "$o") >"$work/stdout" 2>"$work/err"; st=$?
+  if [ $st -eq 1 ] && [ "$(wc -l <"$work/err")" -eq 1 ] && grep -q "out of memory" "$work/err" && [ -z "$(ls -A "$work/out")" ]; then ok
+  else bad "out of memory: status $st: $(cat "$work/err")"; fi
+fi
+# Outputs: never an input, never the same file twice, modes kept, all or nothing.
+keep="$work/keep"; mkdir -p "$keep"
+cp "$data/two_circles.png" "$keep/e.png"
+"$tool" grid "$keep/e.png" --nx 3 --ny 3 -o "$keep/a.json" -o "$keep/a.vtu" >/dev/null
+chmod 600 "$keep/a.json"
+ln -s a.json "$keep/link.json"
+snapshot() { (cd "$keep" && for f in $(ls -A | sort); do printf '%s %s ' "$f" "$(stat -c %a "$f")"; [ -L "$f" ] || sha256sum < "$f"; echo; done); }
+before=$(snapshot)
+unchanged() {
+  if [ "$(snapshot)" = "$before" ]; then ok; else bad "$1: the folder changed: $(ls -A "$keep")"; fi
+}
+"$tool" auto "$keep/e.png" -o "$keep/e.png" >/dev/null 2>"$work/err"; st=$?
+if [ $st -ne 0 ] && grep -q "is the input" "$work/err"; then ok; else bad "output is the input: $st $(cat "$work/err")"; fi
+unchanged "output is the input"
+"$tool" grid "$keep/e.png" --nx 2 --ny 2 -o "$keep/a.json" -o "$keep/link.json" >/dev/null 2>"$work/err"; st=$?
+if [ $st -ne 0 ] && grep -q "same file" "$work/err"; then ok; else bad "link to another output: $st $(cat "$work/err")"; fi
+unchanged "link to another output"
+"$tool" stats --image "$keep/e.png" --skeleton "$keep/a.json" --csv "$keep/link.json" >/dev/null 2>"$work/err"; st=$?
+if [ $st -ne 0 ]; then ok; else bad "stats csv over its skeleton"; fi
+unchanged "stats csv over its skeleton"
+"$tool" grid "$keep/e.png" --nx 5 --ny 5 -o "$keep/link.json" >/dev/null
+if [ -L "$keep/link.json" ] && [ "$(stat -c %a "$keep/a.json")" = 600 ] && grep -q '"isize"' "$keep/a.json"; then ok; else bad "write through a link, mode kept"; fi
+"$tool" grid "$keep/e.png" --nx 3 --ny 3 -o "$keep/a.json" >/dev/null
+before=$(snapshot)
+# A signal during writing leaves the old files and no temporary.
+"$tool" grid "$data/ellipses484.png" --nx 1000 --ny 1000 -o "$keep/a.json" -o "$keep/a.vtu" -o "$keep/a.msh" >/dev/null 2>&1 &
+pid=$!
+for i in $(seq 1 100); do ls -A "$keep" | grep -q '\.tmp' && break; sleep 0.05; done
+kill -TERM $pid; wait $pid; st=$?
+if [ $st -ne 0 ] && [ "$(ls -A "$keep" | grep -c tmp)" -eq 0 ]; then ok; else bad "SIGTERM: status $st, left $(ls -A "$keep")"; fi
+unchanged "SIGTERM while writing"
+# Two runs to the same paths at once leave one run's whole set.
+"$tool" grid "$keep/e.png" --nx 40 --ny 40 -o "$keep/a.json" -o "$keep/a.vtu" >/dev/null &
+"$tool" grid "$keep/e.png" --nx 41 --ny 41 -o "$keep/a.json" -o "$keep/a.vtu" >/dev/null
+wait
+if "$python" - "$keep/a.json" "$keep/a.vtu" <<'PY'
+import json, sys, re
+n = len(json.load(open(sys.argv[1]))["nodes"])
+m = int(re.search(r'NumberOfPoints="(\d+)"', open(sys.argv[2]).read()).group(1))
+assert n == m and n in (41 * 41, 42 * 42), (n, m)
+PY
+then ok; else bad "concurrent runs mixed their outputs"; fi
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

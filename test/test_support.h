@@ -160,6 +160,10 @@ inline phasemesh::Label_image random_image(Rng& rng, std::string& what) {
   }
   phasemesh::Label_image image(w, h, std::move(c));
   if (pick(rng, 3) == 0) image.set_physical_size(uniform(rng, 0.1, 100), uniform(rng, 0.1, 100));
+  else if (pick(rng, 2) == 0) { // 1e-6 to 1e6 units, pixels of aspect 1/2 to 2
+    const double unit = std::pow(10.0, uniform(rng, -6, 6));
+    image.set_physical_size(unit * double(w) * uniform(rng, 0.7, 1.4), unit * double(h) * uniform(rng, 0.7, 1.4));
+  }
   std::ostringstream s;
   s << w << "x" << h << " pixels (kind " << kind << ", physical " << image.physical_width() << " x "
     << image.physical_height() << ")";
