@@ -26,3 +26,8 @@ target_link_libraries(compare_mesh2 PRIVATE phasemesh::io)
 # The time per element of Auto over a minscale sweep (a plain program: CSV)
 add_executable(sweep_auto sweep_auto.cpp)
 target_link_libraries(sweep_auto PRIVATE phasemesh::io)
+
+# The image readers against Boost.GIL's, and the memory per element (a plain program: Markdown)
+find_package(PNG REQUIRED)
+add_executable(bench_read bench_read.cpp)
+target_link_libraries(bench_read PRIVATE phasemesh::io PNG::PNG)

@@ -8,7 +8,9 @@
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
-#include <fstream>
+#include <algorithm>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <system_error>
 #include <filesystem>
@@ -34,21 +36,26 @@ inline std::vector<unsigned char> read_file_bytes(const std::string& path) {
     if (ec) throw File_error(path, "cannot determine the file size");
     if (size > max_file_size) throw File_error(path, "is larger than phasemesh reads (4 GiB)");
   }
-  std::ifstream in(path, std::ios::binary);
+  // C stdio rather than an ifstream: a program's first ifstream costs a
+  // millisecond of locale set-up, more than reading a small image.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!in) throw File_error(path, std::string("cannot open: ") + std::strerror(errno));
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
-    throw File_error(path, "cannot read the file");
-  // The rest, if the size was not known or the file grew.
+  // Read to the end whatever the size said (one byte of room beyond it, so
+  // that a file of the size it had ends in the first read).
   constexpr std::size_t chunk = std::size_t(1) << 16;
-  while (in) {
-    const std::size_t at = bytes.size();
-    if (at > max_file_size) throw File_error(path, "is larger than phasemesh reads (4 GiB)");
-    bytes.resize(at + chunk);
-    in.read(reinterpret_cast<char*>(bytes.data() + at), std::streamsize(chunk));
-    bytes.resize(at + std::size_t(in.gcount()));
+  std::vector<unsigned char> bytes(size > 0 ? static_cast<std::size_t>(size) + 1 : chunk);
+  std::size_t at = 0;
+  for (;;) {
+    if (at == bytes.size()) {
+      if (at > max_file_size) throw File_error(path, "is larger than phasemesh reads (4 GiB)");
+      bytes.resize(at + chunk);
+    }
+    const std::size_t n = std::fread(bytes.data() + at, 1, bytes.size() - at, in.get());
+    at += n;
+    if (n == 0) break;
   }
-  if (in.bad()) throw File_error(path, "cannot read the file");
+  if (std::ferror(in.get())) throw File_error(path, "cannot read the file");
+  bytes.resize(at);
   return bytes;
 }
 
