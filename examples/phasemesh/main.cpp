@@ -497,7 +497,7 @@ struct Node_mover_command {
       c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
     if (w == Which::anneal || w == Which::smooth)
       c->add_option("--temperature", temperature, "T of the Metropolis rule exp(-dE/T) (default 0)");
-    if (w == Which::anneal) c->add_option("--delta", delta, "width of the Gaussian moves in pixels (default 1)");
+    if (w == Which::anneal) c->add_option("--delta", delta, "width of the Gaussian moves in pixels (default 1; at most the image's larger side, or 1000)");
     if (w == Which::anneal || w == Which::smooth || w == Which::snap_anneal)
       c->add_option("--iterations", iterations, "number of iterations (default 5)");
     if (w != Which::relax) c->add_option("--seed", seed, "random seed; the same seed gives the same mesh (default 0)");

@@ -152,10 +152,7 @@ public:
   Label_image finish() {
     std::vector<std::uint32_t> colours;
     if (options_.labels) {
-      for (std::uint32_t v = 0; v <= top_; ++v) {
-        const double g = layout_.format == Sample_format::unsigned_integer ? double(v) : double(v);
-        colours.push_back(grey(g));
-      }
+      for (std::uint32_t v = 0; v <= top_; ++v) colours.push_back(grey(double(v)));
     } else if (options_.threshold_grey) {
       if (!(lowest_ < *options_.threshold_grey && highest_ >= *options_.threshold_grey)) {
         std::ostringstream s;

@@ -114,9 +114,6 @@ public:
       std::filesystem::permissions(path_, status.permissions(), std::filesystem::perm_options::replace, ec);
   }
 
-  bool committed() const { return committed_; }
-  void mark_committed() { committed_ = true; }
-
 private:
   std::string target_;
   std::string destination_;
