@@ -259,9 +259,13 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
     // cleaning's share follows the price at which the simplification stops.
     mi::Boundary_segments boundary;
     double share = first_share;
+    mi::Label_grid previous;
     for (int round = 0; round < 3; ++round) {
       std::size_t changed = 0;
-      const mi::Label_grid clean = components.clean(budget * share, changed);
+      mi::Label_grid clean = components.clean(budget * share, changed);
+      // The same cleaning as the round before gives the same boundaries and
+      // the same next share: that round's result stands.
+      if (round > 0 && clean.label == previous.label) break;
       const mi::Boundary_chains chains = mi::trace_boundaries(clean);
       mi::Boundary_simplifier simplifier(chains, 60, s.ax, s.ay);
       boundary = simplifier.simplify(std::max(0.0, budget - double(changed)), 5);
@@ -275,6 +279,7 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
       const double next = std::min(0.9, std::max(first_share, wanted / std::max(budget, 1.0)));
       if (budget <= 0 || std::abs(next - share) < 0.05) break;
       share = next;
+      previous = std::move(clean);
     }
     r.boundary_nodes = boundary.nodes.size();
     if constexpr (measure) {

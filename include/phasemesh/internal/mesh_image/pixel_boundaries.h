@@ -26,6 +26,7 @@
 #define PHASEMESH_INTERNAL_MESH_IMAGE_PIXEL_BOUNDARIES_H
 
 #include <phasemesh/category_runs.h>
+#include <phasemesh/internal/huge_pages.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -51,7 +52,7 @@ inline Label_grid label_grid(const Category_runs& runs) {
   Label_grid g;
   g.width = runs.width();
   g.height = runs.height();
-  g.label.resize(g.width * g.height);
+  assign_in_huge_pages(g.label, g.width * g.height, std::uint32_t(0));
   for (std::size_t j = 0; j < g.height; ++j) {
     const auto row = runs.row(j);
     for (const auto* r = row.first; r != row.second; ++r) {
@@ -84,7 +85,7 @@ public:
   Small_components(const Label_grid& grid, double largest) : grid_(grid) {
     const std::size_t w = grid.width, h = grid.height, n = w * h;
     // Components, by union-find over the runs of equal pixels in each row.
-    component_.resize(n);
+    assign_in_huge_pages(component_, n, std::uint32_t(0));
     std::vector<std::uint32_t> parent;
     for (std::size_t j = 0; j < h; ++j)
       for (std::size_t i = 0; i < w; ++i) {
@@ -95,7 +96,11 @@ public:
           component_[p] = std::uint32_t(parent.size());
           parent.push_back(std::uint32_t(parent.size()));
         }
-        if (j > 0 && grid.label[p - w] == grid.label[p]) {
+        // (Inside a run whose row below continues the same run under it, the
+        // union was made at the pixel on the left.)
+        const bool joined_on_the_left = i > 0 && j > 0 && grid.label[p - 1] == grid.label[p] &&
+                                        grid.label[p - w - 1] == grid.label[p] && grid.label[p - w] == grid.label[p];
+        if (j > 0 && !joined_on_the_left && grid.label[p - w] == grid.label[p]) {
           const std::uint32_t a = detail::find_root(parent, component_[p - w]), b = detail::find_root(parent, component_[p]);
           if (a != b) parent[std::max(a, b)] = std::min(a, b);
         }
@@ -126,6 +131,11 @@ public:
     };
     for (std::size_t j = 0; j <= h; ++j)
       for (std::size_t i = 0; i <= w; ++i) {
+        if (i > 0 && j > 0 && i < w && j < h) { // inside: the common case of four equal pixels, read directly
+          const std::uint32_t* below = &component_[(j - 1) * w + (i - 1)];
+          const std::uint32_t* above = below + w;
+          if (below[0] == below[1] && above[0] == above[1] && below[0] == above[0]) continue;
+        }
         const std::uint32_t q[4] = {comp(i, j), comp(i + 1, j), comp(i + 1, j + 1), comp(i, j + 1)};
         if (q[0] == q[1] && q[1] == q[2] && q[2] == q[3]) continue;
         for (int k = 0; k < 4; ++k) {
@@ -174,10 +184,13 @@ public:
   /// `budget` pixels; `changed` gets the number of pixels whose category
   /// changed (exact: a pixel given away and back again does not count).
   Label_grid clean(double budget, std::size_t& changed) const {
-    Label_grid out = grid_;
     changed = 0;
     const std::size_t count = area_.size();
-    if (budget < 1 || count < 2) return out;
+    if (budget < 1 || count < 2) return grid_;
+    Label_grid out;
+    out.width = grid_.width;
+    out.height = grid_.height;
+    assign_in_huge_pages(out.label, grid_.label.size(), std::uint32_t(0));
     std::vector<double> area = area_, corners = corners_;
     std::vector<std::vector<std::pair<std::uint32_t, double>>> shared = shared_;
     std::vector<std::uint32_t> owner(count);
@@ -220,7 +233,7 @@ public:
     }
     for (std::size_t p = 0; p < out.label.size(); ++p) {
       const std::uint32_t c = category_[detail::find_root(owner, component_[p])];
-      changed += c != out.label[p];
+      changed += c != grid_.label[p];
       out.label[p] = c;
     }
     return out;
@@ -274,7 +287,9 @@ inline Boundary_chains trace_boundaries(const Label_grid& grid) {
     return ((x == 0 || x == w) && (y == 0 || y == h)) || degree(x, y) != 2;
   };
   // Visited edges: horizontal edge from (x, y) east, vertical from (x, y) north.
-  std::vector<char> seen_h(std::size_t(w) * std::size_t(h + 1), 0), seen_v(std::size_t(w + 1) * std::size_t(h), 0);
+  std::vector<char> seen_h, seen_v;
+  assign_in_huge_pages(seen_h, std::size_t(w) * std::size_t(h + 1), char(0));
+  assign_in_huge_pages(seen_v, std::size_t(w + 1) * std::size_t(h), char(0));
   auto seen = [&](long x, long y, int d) -> char& {
     switch (d) {
     case 0: return seen_h[std::size_t(y) * std::size_t(w) + std::size_t(x)];
@@ -292,9 +307,17 @@ inline Boundary_chains trace_boundaries(const Label_grid& grid) {
     auto it = std::lower_bound(junction_index.begin(), junction_index.end(), std::make_pair(k, std::uint32_t(0)));
     return it->second;
   };
+  // A corner inside the image with four equal pixels around it has no edge:
+  // tested directly, before degree()'s bounds-checked look-ups.
+  auto uniform = [&](long x, long y) {
+    if (x <= 0 || y <= 0 || x >= w || y >= h) return false;
+    const std::uint32_t* below = &grid.label[std::size_t(y - 1) * std::size_t(w) + std::size_t(x - 1)];
+    const std::uint32_t* above = below + w;
+    return below[0] == below[1] && above[0] == above[1] && below[0] == above[0];
+  };
   for (long y = 0; y <= h; ++y)
     for (long x = 0; x <= w; ++x)
-      if (degree(x, y) > 0 && is_junction(x, y)) {
+      if (!uniform(x, y) && degree(x, y) > 0 && is_junction(x, y)) {
         junction_index.emplace_back(key(x, y), std::uint32_t(b.nodes.size()));
         b.nodes.push_back({x, y});
         b.junction.push_back(1);
@@ -336,7 +359,7 @@ inline Boundary_chains trace_boundaries(const Label_grid& grid) {
   // which is a turn (east and north edges).
   for (long y = 0; y < h; ++y)
     for (long x = 0; x < w; ++x)
-      if (edge(x, y, 0) && !seen(x, y, 0) && edge(x, y, 1) && !seen(x, y, 1) && degree(x, y) == 2) {
+      if (!uniform(x, y) && edge(x, y, 0) && !seen(x, y, 0) && edge(x, y, 1) && !seen(x, y, 1) && degree(x, y) == 2) {
         const std::uint32_t first = std::uint32_t(b.nodes.size());
         b.nodes.push_back({x, y});
         b.junction.push_back(0);
