@@ -367,6 +367,34 @@ refuse "threshold above every grey value" grid "$data/K1_small.pgm" --threshold-
 if grep -q "one phase" "$work/stderr"; then ok; else bad "threshold message: $(cat "$work/stderr")"; fi
 refuse "/proc file" grid /proc/self/status --nx 2 --ny 2 -o "$o"
 if grep -q "unsupported image format" "$work/stderr"; then ok; else bad "/proc message: $(cat "$work/stderr")"; fi
+# TIFF samples are the numbers SampleFormat says: a signed label -5 is refused.
+"$python" - "$work/signed.tif" <<'PY'
+import struct, sys
+values = [-5, 0, 7, 7, 0, -5]
+data = struct.pack("<6h", *values)
+tags = [(256, 3, 3), (257, 3, 2), (258, 3, 16), (259, 3, 1), (262, 3, 1), (273, 4, 0), (277, 3, 1),
+        (278, 3, 2), (279, 4, len(data)), (339, 3, 2)]
+ifd_size = 2 + 12 * len(tags) + 4
+offset = 8 + ifd_size
+out = bytearray(b"II*\0" + struct.pack("<I", 8) + struct.pack("<H", len(tags)))
+for tag, kind, value in tags:
+    if tag == 273: value = offset
+    out += struct.pack("<HHI", tag, kind, 1) + (struct.pack("<HH", value, 0) if kind == 3 else struct.pack("<I", value))
+out += struct.pack("<I", 0) + data
+open(sys.argv[1], "wb").write(out)
+PY
+refuse "signed TIFF label" grid "$work/signed.tif" --labels --nx 2 --ny 2 -o "$o"
+if grep -q -- "-5 at pixel (0, 0)" "$work/stderr"; then ok; else bad "signed TIFF message: $(cat "$work/stderr")"; fi
+out=$("$tool" grid "$work/signed.tif" --nx 1 --ny 1 -o "$work/signed.json" 2>"$work/err")
+if [[ $out == *'"elements":1'* ]]; then ok; else bad "signed TIFF as colours: $out $(cat "$work/err")"; fi
+# A skeleton file's own size is checked like --size.
+"$python" -c "
+import json, sys
+j = json.load(open(sys.argv[1])); j['microstructure']['size'] = [1e155, 1e155]
+j['nodes'] = [[x * 1e155 / 20, y * 1e155 / 20] for x, y in j['nodes']]
+json.dump(j, open(sys.argv[2], 'w'))" "$m" "$work/huge_size.json"
+refuse "skeleton file of size 1e155" stats --image "$data/small_categories.pgm" --labels --skeleton "$work/huge_size.json"
+if grep -q "\[1e-30, 1e+30\]" "$work/stderr"; then ok; else bad "size message: $(cat "$work/stderr")"; fi
 # Out of memory says what ran out.
 # (not under AddressSanitizer, which reserves terabytes of address space)
 if ! ldd "$tool" 2>/dev/null | grep -q libasan; then

@@ -32,11 +32,13 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <png.h>
 #include <tiffio.h>
 
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -599,6 +601,32 @@ TEST_CASE("the readers read what the file says", "[reliability][io]") {
     FAIL("read");
   } catch (const phasemesh::Invalid_parameter& e) {
     CHECK_THAT(e.what(), Catch::Contains("one phase") && Catch::Contains("from 0 to 5"));
+  }
+  // A PNG pixel whose palette index lies outside the palette is refused.
+  {
+    const std::string path = folder + "/palette.png";
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    REQUIRE(f);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    png_init_io(png, f);
+    png_set_check_for_invalid_index(png, 0); // let the writer write what the reader must refuse
+    png_set_IHDR(png, info, 4, 1, 8, PNG_COLOR_TYPE_PALETTE, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    png_color palette[2] = {{0, 0, 0}, {255, 255, 255}};
+    png_set_PLTE(png, info, palette, 2);
+    png_write_info(png, info);
+    png_byte row[4] = {0, 1, 3, 1};
+    png_write_row(png, row);
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+    try {
+      phasemesh::read_label_image(path);
+      FAIL("read");
+    } catch (const phasemesh::Format_error& e) {
+      CHECK_THAT(e.what(), Catch::Contains("palette index"));
+    }
   }
   // Files whose size the system does not know ahead are read to their end.
   CHECK(phasemesh::internal::read_file_bytes("/proc/self/status").size() > 0);

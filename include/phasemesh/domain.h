@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -65,8 +66,9 @@ inline void check_physical_size(double width, double height) {
         height <= max_physical_length)) {
     std::ostringstream s;
     s.precision(17);
-    s << "invalid physical size " << width << " x " << height << ": width and height must be in ["
-      << min_physical_length << ", " << max_physical_length << "]; choose another unit";
+    s << "invalid physical size " << width << " x " << height << ": width and height must be in ";
+    s.precision(6);
+    s << "[" << min_physical_length << ", " << max_physical_length << "]; choose another unit";
     throw Invalid_parameter(s.str());
   }
 }
@@ -91,7 +93,7 @@ inline void check_domain(const Domain& d) {
     std::ostringstream s;
     s.precision(17);
     s << "invalid physical size " << d.width << " x " << d.height << " for " << d.pixels_x << " x "
-      << d.pixels_y << " pixels: a pixel's sides must be at least " << min_physical_length
+      << d.pixels_y << " pixels: a pixel's sides must be at least " << std::setprecision(6) << min_physical_length
       << "; choose another unit";
     throw Invalid_parameter(s.str());
   }
