@@ -265,8 +265,18 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
   using Point = Tk::Point_2;
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handle(boundary.nodes.size());
+  // Every point is located from a face near it (the last vertex inserted:
+  // the nodes come chain by chain, the cell corners row by row); located
+  // from nowhere, each insertion walked across the triangulation, and the
+  // stage grew as the 1.5th power of the number of nodes.
+  Cdt::Face_handle near;
+  auto insert = [&](const Point& p) {
+    const Cdt::Vertex_handle v = cdt.insert(p, near);
+    near = v->face();
+    return v;
+  };
   for (std::size_t k = 0; k < boundary.nodes.size(); ++k) {
-    handle[k] = cdt.insert(Point(double(boundary.nodes[k].x) * options.ax, double(boundary.nodes[k].y) * options.ay));
+    handle[k] = insert(Point(double(boundary.nodes[k].x) * options.ax, double(boundary.nodes[k].y) * options.ay));
     handle[k]->info().value = true;
   }
   const bool bounded = options.max_size > 0;
@@ -286,9 +296,10 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
     const std::size_t parts = spacing > 0 && !along_grid ? std::size_t(std::ceil(length / spacing - 1e-9)) : 1;
     Cdt::Vertex_handle previous = handle[a];
     for (std::size_t k = 1; k <= parts; ++k) {
+      near = previous->face();
       Cdt::Vertex_handle next = k == parts ? handle[b]
-                                           : cdt.insert(Point(pa.x() + (pb.x() - pa.x()) * double(k) / double(parts),
-                                                              pa.y() + (pb.y() - pa.y()) * double(k) / double(parts)));
+                                           : insert(Point(pa.x() + (pb.x() - pa.x()) * double(k) / double(parts),
+                                                          pa.y() + (pb.y() - pa.y()) * double(k) / double(parts)));
       next->info().value = true;
       cdt.insert_constraint(previous, next);
       previous = next;
@@ -298,13 +309,14 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
   // The quad cells, their corners fixed and their sides constrained.
   std::vector<Cdt::Vertex_handle> corner;
   std::vector<Point> seeds;
+  std::vector<Cdt::Vertex_handle> seed_corner; // a corner of each seed's cell
   if (!cells.kept.empty()) {
     const std::size_t nx = cells.nx(), ny = cells.ny();
     corner.assign((nx + 1) * (ny + 1), Cdt::Vertex_handle());
     auto node = [&](std::size_t i, std::size_t j) {
       Cdt::Vertex_handle& v = corner[j * (nx + 1) + i];
       if (v == Cdt::Vertex_handle()) {
-        v = cdt.insert(Point(cells.xs[i], cells.ys[j]));
+        v = insert(Point(cells.xs[i], cells.ys[j]));
         v->info().value = true;
       }
       return v;
@@ -314,6 +326,7 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
         if (cells.kept[j * nx + i]) {
           node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1);
           seeds.emplace_back((cells.xs[i] + cells.xs[i + 1]) / 2, (cells.ys[j] + cells.ys[j + 1]) / 2);
+          seed_corner.push_back(node(i, j));
         }
     for (std::size_t j = 0; j < ny; ++j)
       for (std::size_t i = 0; i < nx; ++i)
@@ -367,8 +380,21 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
   }
   const double margin = 0.25;
   const double s = std::sin((options.min_angle_deg + margin) * 3.14159265358979323846 / 180);
-  CGAL::refine_Delaunay_mesh_2(cdt, seeds.begin(), seeds.end(), CGAL::Delaunay_mesh_size_criteria_2<Cdt>(s * s, options.max_size),
-                               false);
+  // CGAL::refine_Delaunay_mesh_2 with the cells as seeds, but each seed
+  // located from its cell's corner: CGAL locates seeds from nowhere, and
+  // with thousands of cells that walk was a fifth of the whole run.
+  using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
+  using Mesher = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
+  Mesher mesher(cdt, Criteria(s * s, options.max_size));
+  if (!seeds.empty()) {
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(true);
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      const Cdt::Face_handle f = cdt.locate(seeds[k], seed_corner[k]->face());
+      if (f != Cdt::Face_handle()) Mesher::propagate_marks(f, false);
+    }
+  }
+  mesher.init(!seeds.empty()); // (no seed: the convex hull, as refine_Delaunay_mesh_2 marks it)
+  mesher.refine_mesh();
 
   // To a Surface_mesh with the boundary nodes and cell corners fixed, the
   // points refinement put on a constrained segment sliding along it, and the
@@ -398,7 +424,7 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
       if (whole) continue;
       // the triangles inside the cell: from its centre, within its sides
       std::vector<Cdt::Face_handle> stack{
-          cdt.locate(Point((cells.xs[i] + cells.xs[i + 1]) / 2, (cells.ys[j] + cells.ys[j + 1]) / 2))};
+          cdt.locate(Point((cells.xs[i] + cells.xs[i + 1]) / 2, (cells.ys[j] + cells.ys[j + 1]) / 2), c[0]->face())};
       std::vector<Cdt::Face_handle>& faces = inside[j * nx + i];
       bool good = true;
       while (!stack.empty() && good) {
