@@ -291,7 +291,10 @@ Skeleton_file_info read_skeleton_json(const std::string& path, Mesh& mesh,
   }
 }
 
-/// Writes `mesh` over `domain` as JSON text (see the file comment).
+/// Writes `mesh` over `domain` as JSON text (see the file comment). The
+/// nodes and elements are streamed as they are visited (the text is the one
+/// nlohmann::json would print, without building it in memory first: the
+/// document tree cost more memory than the mesh).
 template <class Mesh>
 void write_skeleton_json(std::ostream& out, const Mesh& mesh, const Domain& domain,
                          const std::string& origin = "phasemesh " PHASEMESH_VERSION_STRING) {
@@ -299,23 +302,43 @@ void write_skeleton_json(std::ostream& out, const Mesh& mesh, const Domain& doma
   check_domain(domain);
   std::vector<std::size_t> index(mesh.num_vertices() + mesh.number_of_removed_vertices(), 0);
   std::size_t next = 0;
-  nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+  auto number = [&](double x) { out << nlohmann::json(x).dump(); }; // nlohmann's shortest round trip
+  out << "{\"origin\":" << nlohmann::json(origin).dump() << ",\"microstructure\":"
+      << nlohmann::ordered_json{{"size", {domain.width, domain.height}}, {"isize", {domain.pixels_x, domain.pixels_y}}}.dump()
+      << ",\"nodes\":[";
   for (Vertex v : mesh.vertices()) {
+    if (next > 0) out << ',';
     index[std::size_t(v)] = next++;
     const auto& p = mesh.point(v);
-    nodes.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
+    out << '[';
+    number(CGAL::to_double(p.x()));
+    out << ',';
+    number(CGAL::to_double(p.y()));
+    out << ']';
   }
   auto index_of = [&](Vertex v) { return index[std::size_t(v)]; };
-  nlohmann::ordered_json elements = nlohmann::ordered_json::array();
+  out << "],\"elements\":[";
+  bool first = true;
   for (auto f : mesh.faces()) {
-    nlohmann::ordered_json e = nlohmann::ordered_json::array();
-    for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) e.push_back(index_of(v));
-    elements.push_back(std::move(e));
+    out << (first ? "[" : ",[");
+    first = false;
+    bool first_corner = true;
+    for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (!first_corner) out << ',';
+      first_corner = false;
+      out << index_of(v);
+    }
+    out << ']';
   }
-  nlohmann::ordered_json pinned = nlohmann::ordered_json::array();
+  out << "],\"pinned\":[";
+  first = true;
   if (const auto map = internal::find_property_map<Vertex, bool>(mesh, "v:pinned"))
     for (Vertex v : mesh.vertices())
-      if (get(*map, v)) pinned.push_back(index_of(v));
+      if (get(*map, v)) {
+        if (!first) out << ',';
+        first = false;
+        out << index_of(v);
+      }
   const auto b = internal::skeleton_boundaries(mesh, domain, index_of);
   nlohmann::ordered_json points = nlohmann::ordered_json::object();
   for (const auto& [name, id] : b.corners) points[name] = {id};
@@ -325,16 +348,7 @@ void write_skeleton_json(std::ostream& out, const Mesh& mesh, const Domain& doma
     for (const auto& s : segments) list.push_back({s[0], s[1]});
     sides[name] = std::move(list);
   }
-  nlohmann::ordered_json j;
-  j["origin"] = origin;
-  j["microstructure"] = {{"size", {domain.width, domain.height}},
-                         {"isize", {domain.pixels_x, domain.pixels_y}}};
-  j["nodes"] = std::move(nodes);
-  j["elements"] = std::move(elements);
-  j["pinned"] = std::move(pinned);
-  j["point_boundaries"] = std::move(points);
-  j["edge_boundaries"] = std::move(sides);
-  out << j.dump() << '\n';
+  out << "],\"point_boundaries\":" << points.dump() << ",\"edge_boundaries\":" << sides.dump() << "}\n";
 }
 
 /// Writes `mesh` over `domain` to a JSON file, atomically.
