@@ -41,6 +41,8 @@ struct Image_read_options {
 
 namespace internal {
 
+/// The sink of the decoders; its options are the ones check_image_read_options
+/// (phasemesh/io/read_image.h) accepted.
 class Categorizer {
 public:
   using Category = Label_image::Category;
@@ -88,8 +90,6 @@ public:
     stride_row_ = xr - yr * w;
     stride_column_ = xc - yc * w;
     assign_in_huge_pages(categories_, n, Category(0));
-    if (options_.threshold_grey && !std::isfinite(*options_.threshold_grey))
-      throw Invalid_parameter("the grey threshold must be a finite number");
   }
 
   template <class T>

@@ -74,6 +74,17 @@ inline std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t
   return a;
 }
 
+/// Whether pixel corner (i, j) lies inside a w x h grid of `values` (row j
+/// from the bottom) with four equal values around it: the common case, in
+/// which a corner is on no boundary, tested without bounds-checked look-ups.
+inline bool four_equal_around(const std::vector<std::uint32_t>& values, std::size_t w, std::size_t h,
+                              std::size_t i, std::size_t j) {
+  if (i == 0 || j == 0 || i >= w || j >= h) return false;
+  const std::uint32_t* below = &values[(j - 1) * w + (i - 1)];
+  const std::uint32_t* above = below + w;
+  return below[0] == below[1] && above[0] == above[1] && below[0] == above[0];
+}
+
 } // namespace detail
 
 /// The 4-connected components of a label grid, with what cleaning needs of
@@ -131,11 +142,7 @@ public:
     };
     for (std::size_t j = 0; j <= h; ++j)
       for (std::size_t i = 0; i <= w; ++i) {
-        if (i > 0 && j > 0 && i < w && j < h) { // inside: the common case of four equal pixels, read directly
-          const std::uint32_t* below = &component_[(j - 1) * w + (i - 1)];
-          const std::uint32_t* above = below + w;
-          if (below[0] == below[1] && above[0] == above[1] && below[0] == above[0]) continue;
-        }
+        if (detail::four_equal_around(component_, w, h, i, j)) continue;
         const std::uint32_t q[4] = {comp(i, j), comp(i + 1, j), comp(i + 1, j + 1), comp(i, j + 1)};
         if (q[0] == q[1] && q[1] == q[2] && q[2] == q[3]) continue;
         for (int k = 0; k < 4; ++k) {
@@ -307,13 +314,9 @@ inline Boundary_chains trace_boundaries(const Label_grid& grid) {
     auto it = std::lower_bound(junction_index.begin(), junction_index.end(), std::make_pair(k, std::uint32_t(0)));
     return it->second;
   };
-  // A corner inside the image with four equal pixels around it has no edge:
-  // tested directly, before degree()'s bounds-checked look-ups.
+  // A corner inside the image with four equal pixels around it has no edge.
   auto uniform = [&](long x, long y) {
-    if (x <= 0 || y <= 0 || x >= w || y >= h) return false;
-    const std::uint32_t* below = &grid.label[std::size_t(y - 1) * std::size_t(w) + std::size_t(x - 1)];
-    const std::uint32_t* above = below + w;
-    return below[0] == below[1] && above[0] == above[1] && below[0] == above[0];
+    return x >= 0 && y >= 0 && detail::four_equal_around(grid.label, grid.width, grid.height, std::size_t(x), std::size_t(y));
   };
   for (long y = 0; y <= h; ++y)
     for (long x = 0; x <= w; ++x)
