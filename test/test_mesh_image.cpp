@@ -174,7 +174,7 @@ TEST_CASE("mesh_image's boundary stages: tracing, cleaning and simplification ke
   namespace mi = phasemesh::internal::mesh_image;
   const phasemesh::Label_image image = phasemesh::read_label_image(bundled("ellipses484.png"));
   const Category_runs runs(image);
-  const mi::Label_grid grid = mi::label_grid(runs);
+  const mi::Run_grid grid = mi::run_grid(runs);
   for (std::size_t j = 0; j < grid.height; j += 37)
     for (std::size_t i = 0; i < grid.width; i += 13) REQUIRE(grid(i, j) == runs.category(i, j));
   // Tracing: the boundary length of the chains equals the number of unit
@@ -194,11 +194,29 @@ TEST_CASE("mesh_image's boundary stages: tracing, cleaning and simplification ke
       if (j + 1 < grid.height && grid(i, j) != grid(i, j + 1)) edges += 1;
     }
   CHECK(traced == edges);
+  // Its nodes are the pixel corners where the boundary turns or branches,
+  // and the image's corners, counted here pixel by pixel.
+  const long w = long(grid.width), h = long(grid.height);
+  auto label = [&](long i, long j) {
+    return i < 0 || j < 0 || i >= w || j >= h ? std::uint32_t(-1) : grid(std::size_t(i), std::size_t(j));
+  };
+  std::size_t turns = 0;
+  for (long y = 0; y <= h; ++y)
+    for (long x = 0; x <= w; ++x) {
+      const bool east = x < w && (y == 0 || y == h || label(x, y - 1) != label(x, y));
+      const bool north = y < h && (x == 0 || x == w || label(x - 1, y) != label(x, y));
+      const bool west = x > 0 && (y == 0 || y == h || label(x - 1, y - 1) != label(x - 1, y));
+      const bool south = y > 0 && (x == 0 || x == w || label(x - 1, y - 1) != label(x, y - 1));
+      const int degree = east + north + west + south;
+      turns += degree > 0 && !(degree == 2 && ((east && west) || (north && south)));
+    }
+  CHECK(chains.nodes.size() == turns);
   // Cleaning: exactly the pixels reported change, and no more than the budget.
   std::size_t changed = 0;
-  const mi::Label_grid clean = mi::Small_components(grid, 500).clean(500, changed);
+  const mi::Run_grid clean = mi::Small_components(grid, 500).clean(500, changed);
   std::size_t differ = 0;
-  for (std::size_t p = 0; p < grid.label.size(); ++p) differ += grid.label[p] != clean.label[p];
+  for (std::size_t j = 0; j < grid.height; ++j)
+    for (std::size_t i = 0; i < grid.width; ++i) differ += grid(i, j) != clean(i, j);
   CHECK(differ == changed);
   CHECK(changed <= 500);
   CHECK(changed > 0); // ellipses484 has specks to clean

@@ -30,9 +30,11 @@
 // homogeneity index is at least 1 - (the pixels the boundaries moved) /
 // (the image's pixels) >= the target (less homogeneity_tolerance, the
 // round-off of the index's sum). When the index comes out well above
-// the target (the budget's bound is conservative), the stages run again
-// with a larger budget, and the mesh with fewer triangles-equivalent that
-// still meets the target is kept.
+// the target (the budget's bound is conservative), the boundaries are traced
+// again with a larger budget; if they save enough nodes to pay for a second
+// mesh (6 triangles-equivalent a node, more than 2 % of the first mesh), the
+// other stages run again too, and the mesh with fewer triangles-equivalent
+// that still meets the target is kept.
 //
 // Named parameters:
 // - homogeneity: double in (0, 1], the homogeneity index the mesh reaches
@@ -94,7 +96,7 @@ constexpr double homogeneity_tolerance = 1e-12;
 /// What mesh_image reports after each stage.
 struct Mesh_image_stage {
   std::string name;    ///< "boundaries", "triangulate", "optimize", "quads"
-  std::size_t run = 1; ///< 1, or 2 for the run with a larger budget
+  std::size_t run = 1; ///< 1, or 2 for the run with a larger budget (which may stop after its boundaries)
   std::size_t nodes = 0, elements = 0;
   double homogeneity_index = std::numeric_limits<double>::quiet_NaN(); ///< measured only for a visitor
   double seconds = 0;
@@ -114,7 +116,7 @@ struct Mesh_image_report {
   double homogeneity_index = 0; ///< of the mesh returned
   double area_budget = 0;       ///< pixels the boundaries were allowed to move, in the run kept
   std::size_t boundary_nodes = 0; ///< after simplification, in the run kept
-  std::size_t runs = 1;         ///< 2 when a run with a larger budget was made
+  std::size_t runs = 1;         ///< 2 when a run with a larger budget was meshed too
   double seconds = 0;           ///< all the stages and measurements of the runs
 };
 
@@ -223,7 +225,7 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
   Mesh_image_report report;
   const auto started = Clock::now();
   double visiting = 0; // the visitor's measurements and calls
-  const mi::Label_grid labels = mi::label_grid(runs);
+  const mi::Run_grid labels = mi::run_grid(runs);
   const double pixels = double(labels.width) * double(labels.height);
   // (components up to the largest budget a run may get: 4 times the first)
   const mi::Small_components components(labels, std::min(pixels / 2, 4 * (1 - s.homogeneity) * pixels));
@@ -231,85 +233,91 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
   const double first_share = 0.1, speck_weight = 2.0;
   struct Run {
     Mesh mesh;
+    mi::Boundary_segments boundary;
     double homogeneity_index = 0, budget = 0;
     std::size_t triangles_equivalent = 0, boundary_nodes = 0;
     std::vector<Mesh_image_stage> stages;
   };
-  auto run = [&](double budget, std::size_t number) {
+  // A stage's report, with the visitor's call and measurements left out of
+  // the time.
+  auto clock = Clock::now();
+  auto finish = [&](Run& r, const char* name, std::size_t number, const Mesh* so_far, std::size_t nodes,
+                    std::size_t elements) {
+    Mesh_image_stage stage;
+    stage.name = name;
+    stage.run = number;
+    stage.nodes = nodes;
+    stage.elements = elements;
+    const auto now = Clock::now();
+    stage.seconds = std::chrono::duration<double>(now - clock).count();
+    if constexpr (measure) {
+      if (elements > 0) stage.homogeneity_index = skeleton_statistics(*so_far, runs).homogeneity_index;
+      internal::unwrap_visitor(visitor).stage(stage, *so_far);
+    }
+    r.stages.push_back(stage);
+    clock = Clock::now();
+    visiting += std::chrono::duration<double>(clock - now).count();
+  };
+  // 1. Boundaries: cleaning, then simplification with what is left; the
+  // cleaning's share follows the price at which the simplification stops.
+  auto trace = [&](double budget, std::size_t number) {
     Run r;
     r.budget = budget;
-    auto start = Clock::now();
-    auto finish = [&](const char* name, const Mesh* so_far, std::size_t nodes, std::size_t elements) {
-      Mesh_image_stage stage;
-      stage.name = name;
-      stage.run = number;
-      stage.nodes = nodes;
-      stage.elements = elements;
-      const auto now = Clock::now();
-      stage.seconds = std::chrono::duration<double>(now - start).count();
-      if constexpr (measure) {
-        if (elements > 0) stage.homogeneity_index = skeleton_statistics(*so_far, runs).homogeneity_index;
-        internal::unwrap_visitor(visitor).stage(stage, *so_far);
-      }
-      r.stages.push_back(stage);
-      start = Clock::now();
-      visiting += std::chrono::duration<double>(start - now).count();
-    };
-    // 1. Boundaries: cleaning, then simplification with what is left; the
-    // cleaning's share follows the price at which the simplification stops.
-    mi::Boundary_segments boundary;
+    clock = Clock::now();
     double share = first_share;
-    mi::Label_grid previous;
+    mi::Run_grid previous;
     for (int round = 0; round < 3; ++round) {
       std::size_t changed = 0;
-      mi::Label_grid clean = components.clean(budget * share, changed);
+      mi::Run_grid clean = components.clean(budget * share, changed);
       // The same cleaning as the round before gives the same boundaries and
       // the same next share: that round's result stands.
-      if (round > 0 && clean.label == previous.label) break;
+      if (round > 0 && clean == previous) break;
       const mi::Boundary_chains chains = mi::trace_boundaries(clean);
       mi::Boundary_simplifier simplifier(chains, 60, s.ax, s.ay);
-      boundary = simplifier.simplify(std::max(0.0, budget - double(changed)), 5);
-      const double unspent = budget - double(changed) - boundary.area_error;
+      r.boundary = simplifier.simplify(std::max(0.0, budget - double(changed)), 5);
+      const double unspent = budget - double(changed) - r.boundary.area_error;
       // Cleaning and simplification should stop at the same price per node:
       // the components at most `speck_weight` times the simplification's
       // last price get their share (a speck costs more triangles per node
       // than a node of a chain), and what simplification leaves unspent.
-      const double wanted = components.area_priced_at_most(speck_weight * boundary.marginal_price) +
+      const double wanted = components.area_priced_at_most(speck_weight * r.boundary.marginal_price) +
                             (unspent > 0.25 * budget ? 0.9 * unspent : 0);
       const double next = std::min(0.9, std::max(first_share, wanted / std::max(budget, 1.0)));
       if (budget <= 0 || std::abs(next - share) < 0.05) break;
       share = next;
       previous = std::move(clean);
     }
-    r.boundary_nodes = boundary.nodes.size();
+    r.boundary_nodes = r.boundary.nodes.size();
     if constexpr (measure) {
-      const Mesh nodes = mi::boundary_node_mesh<Mesh>(boundary, domain);
-      finish("boundaries", &nodes, boundary.nodes.size(), 0);
+      const Mesh nodes = mi::boundary_node_mesh<Mesh>(r.boundary, domain);
+      finish(r, "boundaries", number, &nodes, r.boundary.nodes.size(), 0);
     } else {
-      finish("boundaries", nullptr, boundary.nodes.size(), 0);
+      finish(r, "boundaries", number, nullptr, r.boundary.nodes.size(), 0);
     }
-    // 2. Triangulate.
+    return r;
+  };
+  // 2.-4. The mesh of a run's boundaries.
+  auto build = [&](Run& r, std::size_t number) {
     mi::Triangulation_options options;
     options.min_angle_deg = s.min_angle;
     options.max_size = s.max_size;
     options.quads = s.quads;
     options.ax = s.ax;
     options.ay = s.ay;
-    mi::Working_mesh work = mi::build_working_mesh(boundary, s.width, s.height, options);
+    mi::Working_mesh work = mi::build_working_mesh(r.boundary, s.width, s.height, options);
     auto stage_mesh = [&](const char* name) {
       if constexpr (measure) {
         const auto converting = Clock::now();
         const Mesh so_far = mi::to_skeleton<Mesh>(work.mesh, s, domain);
         const double conversion = std::chrono::duration<double>(Clock::now() - converting).count();
         visiting += conversion;
-        start += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(conversion));
-        finish(name, &so_far, work.mesh.number_of_vertices(), work.mesh.number_of_faces());
+        clock += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(conversion));
+        finish(r, name, number, &so_far, work.mesh.number_of_vertices(), work.mesh.number_of_faces());
       } else {
-        finish(name, nullptr, work.mesh.number_of_vertices(), work.mesh.number_of_faces());
+        finish(r, name, number, nullptr, work.mesh.number_of_vertices(), work.mesh.number_of_faces());
       }
     };
     stage_mesh("triangulate");
-    // 3. Optimize; 4. quads.
     mi::Mesh_optimizer optimizer(work, s.min_angle, s.max_size, s.seed);
     optimizer.run(4);
     stage_mesh("optimize");
@@ -323,6 +331,10 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
     const Skeleton_statistics statistics = statistics_of(r.mesh, measures, domain);
     r.homogeneity_index = statistics.homogeneity_index;
     r.triangles_equivalent = statistics.triangles + 2 * statistics.quads;
+  };
+  auto run = [&](double budget, std::size_t number) {
+    Run r = trace(budget, number);
+    build(r, number);
     return r;
   };
 
@@ -334,12 +346,21 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
   const double floor = target - homogeneity_tolerance;
   for (int k = 0; k < 3 && best.homogeneity_index < floor && budget > 0; ++k) best = run(budget *= 0.5, 1);
   if (best.homogeneity_index < floor && budget > 0) best = run(budget = 0, 1);
-  // Spend what the bound left unspent once.
+  // Spend what the bound left unspent once, if the larger budget's
+  // boundaries save enough nodes to pay for a second mesh: a boundary node
+  // costs a few triangles around it (about 3.5 on ellipses968 under a size
+  // bound), so fewer than 2 % of the elements' worth of nodes saved (at 6
+  // triangles-equivalent a node) is not worth meshing again.
   const double slack = best.homogeneity_index - target;
   if (budget > 0 && slack > 0.2 * (1 - target)) {
-    Run second = run(budget * std::min(4.0, 0.97 * (1 - target) / (1 - best.homogeneity_index)), 2);
-    report.runs = 2;
-    if (second.homogeneity_index >= floor && second.triangles_equivalent < best.triangles_equivalent) {
+    Run second = trace(budget * std::min(4.0, 0.97 * (1 - target) / (1 - best.homogeneity_index)), 2);
+    const double saved = 6.0 * (double(best.boundary_nodes) - double(second.boundary_nodes));
+    if (saved > 0.02 * double(best.triangles_equivalent)) {
+      build(second, 2);
+      report.runs = 2;
+    }
+    if (report.runs == 2 && second.homogeneity_index >= floor &&
+        second.triangles_equivalent < best.triangles_equivalent) {
       best.stages.insert(best.stages.end(), second.stages.begin(), second.stages.end());
       second.stages = std::move(best.stages);
       best = std::move(second);

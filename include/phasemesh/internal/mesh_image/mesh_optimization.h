@@ -31,6 +31,7 @@
 #include <CGAL/boost/graph/Euler_operations.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -212,12 +213,17 @@ private:
     const bool along = w_.is_constrained(gone, stays);
     if (kg == Node_kind::on_boundary && !along) return false;
     if (kg == Node_kind::free && along) return false;
-    if (!CGAL::Euler::does_satisfy_link_condition(m_.edge(h), m_)) return false;
-    std::vector<Point> targets{P(stays)};
-    if (kg == Node_kind::free && kind(stays) == Node_kind::free)
-      targets.push_back(CGAL::midpoint(P(gone), P(stays)));
-    for (const Point& p : targets) {
+    std::array<Point, 2> targets{P(stays), CGAL::midpoint(P(gone), P(stays))};
+    const std::size_t choices = kg == Node_kind::free && kind(stays) == Node_kind::free ? 2 : 1;
+    bool linked = false, checked = false; // the link condition, tested once and only when needed
+    for (std::size_t t = 0; t < choices; ++t) {
+      const Point p = targets[t];
       if (!collapse_acceptable(h, p)) continue;
+      if (!checked) {
+        linked = CGAL::Euler::does_satisfy_link_condition(m_.edge(h), m_);
+        checked = true;
+      }
+      if (!linked) return false;
       // The boundary segments at either end, to be renamed to the node kept
       // (collapse_edge keeps the target of the edge's own halfedge).
       std::vector<V> ends;
@@ -256,12 +262,19 @@ private:
     return true;
   }
 
-  /// The free nodes, in an order of the seed's.
+  /// The free nodes, in an order of the seed's: shuffled within blocks of 64
+  /// consecutive nodes (the nodes are in the order of a Hilbert curve, so a
+  /// block is a small patch of the mesh and of memory).
   std::vector<V> free_nodes() {
     std::vector<V> nodes;
     for (V v : m_.vertices())
       if (kind(v) == Node_kind::free) nodes.push_back(v);
-    random_.shuffle(nodes);
+    constexpr std::size_t block = 64;
+    for (std::size_t b = 0; b < nodes.size(); b += block) {
+      std::vector<V> part(nodes.begin() + std::ptrdiff_t(b), nodes.begin() + std::ptrdiff_t(std::min(nodes.size(), b + block)));
+      random_.shuffle(part);
+      std::copy(part.begin(), part.end(), nodes.begin() + std::ptrdiff_t(b));
+    }
     return nodes;
   }
 

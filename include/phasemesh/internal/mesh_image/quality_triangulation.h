@@ -35,16 +35,21 @@
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/hilbert_sort.h>
+#include <CGAL/property_map.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
-#include <map>
 #include <set>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace phasemesh {
@@ -99,6 +104,7 @@ using Tk = CGAL::Exact_predicates_inexact_constructions_kernel;
 /// (refinement's own points are value-initialised to false).
 struct Boundary_node_flag {
   bool value = false;
+  std::uint32_t index = 0; ///< the node's index in the working mesh, once made
 };
 using Tvb0 = CGAL::Triangulation_vertex_base_with_info_2<Boundary_node_flag, Tk>;
 using Tvb = CGAL::Delaunay_mesh_vertex_base_2<Tk, Tvb0>;
@@ -452,31 +458,62 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
     return false;
   }
 
+  // The working mesh's nodes in the order of a Hilbert curve, and its
+  // faces by their first node, so that the optimizer's passes over nodes and
+  // edges walk through memory as they walk across the mesh.
   w = Working_mesh();
-  std::map<Cdt::Vertex_handle, Work_mesh::Vertex_index> id;
+  std::vector<Cdt::Vertex_handle> handles;
+  std::vector<Tk::Point_2> points;
+  handles.reserve(cdt.number_of_vertices());
+  points.reserve(cdt.number_of_vertices());
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
-    id[v] = w.mesh.add_vertex(v->point());
+    handles.push_back(v);
+    points.push_back(v->point());
+  }
+  std::vector<std::size_t> order(handles.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  CGAL::hilbert_sort(order.begin(), order.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<Tk, CGAL::Pointer_property_map<Tk::Point_2>::const_type>(
+                         CGAL::make_property_map(std::as_const(points))));
+  w.mesh.reserve(handles.size(), 3 * handles.size(), 2 * handles.size());
+  w.kind.reserve(handles.size());
+  for (const std::size_t k : order) {
+    const Cdt::Vertex_handle v = handles[k];
+    v->info().index = std::uint32_t(w.mesh.add_vertex(v->point()));
     w.kind.push_back(v->info().value ? Node_kind::fixed
                                      : cdt.are_there_incident_constraints(v) ? Node_kind::on_boundary : Node_kind::free);
   }
+  auto id = [](Cdt::Vertex_handle v) { return Work_mesh::Vertex_index(v->info().index); };
+  std::vector<std::pair<std::uint32_t, Cdt::Face_handle>> triangles;
   auto add_triangle = [&](Cdt::Face_handle f) {
-    w.mesh.add_face(id[f->vertex(0)], id[f->vertex(1)], id[f->vertex(2)]);
-    for (int k = 0; k < 3; ++k)
-      if (f->is_constrained(k))
-        w.constrained.insert(pair_key(std::uint32_t(id[f->vertex(cdt.ccw(k))]), std::uint32_t(id[f->vertex(cdt.cw(k))])));
+    triangles.emplace_back(std::min({f->vertex(0)->info().index, f->vertex(1)->info().index, f->vertex(2)->info().index}), f);
   };
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
     if (f->is_in_domain()) add_triangle(f);
   for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) {
-      if (!cells.kept[j * nx + i]) continue;
-      if (inside[j * nx + i].empty()) {
-        const auto c = cell_corners(i, j);
-        w.mesh.add_face(id[c[0]], id[c[1]], id[c[2]], id[c[3]]);
-        ++w.quads_from_cells;
-      } else {
+    for (std::size_t i = 0; i < nx; ++i)
+      if (cells.kept[j * nx + i] && !inside[j * nx + i].empty())
         for (const Cdt::Face_handle f : inside[j * nx + i]) add_triangle(f);
-      }
+  std::sort(triangles.begin(), triangles.end(), [](const auto& a, const auto& b) {
+    return a.first < b.first ||
+           (a.first == b.first && std::max({a.second->vertex(0)->info().index, a.second->vertex(1)->info().index,
+                                             a.second->vertex(2)->info().index}) <
+                                      std::max({b.second->vertex(0)->info().index, b.second->vertex(1)->info().index,
+                                                b.second->vertex(2)->info().index}));
+  });
+  for (const auto& t : triangles) {
+    const Cdt::Face_handle f = t.second;
+    w.mesh.add_face(id(f->vertex(0)), id(f->vertex(1)), id(f->vertex(2)));
+    for (int k = 0; k < 3; ++k)
+      if (f->is_constrained(k))
+        w.constrained.insert(pair_key(std::uint32_t(id(f->vertex(cdt.ccw(k)))), std::uint32_t(id(f->vertex(cdt.cw(k))))));
+  }
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      if (!cells.kept[j * nx + i] || !inside[j * nx + i].empty()) continue;
+      const auto c = cell_corners(i, j);
+      w.mesh.add_face(id(c[0]), id(c[1]), id(c[2]), id(c[3]));
+      ++w.quads_from_cells;
     }
   return true;
 }
