@@ -69,3 +69,15 @@ add_test(NAME find_package_from_install
 add_test(NAME demo_outputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/demo_test)
+
+# Compile-fail tests: a wrong image type and a wrong mesh type stop with the
+# concept's sentence (phasemesh/concepts.h) in under 30 lines of output.
+function(phasemesh_compile_fail_test name expected)
+  add_test(NAME compile_fail_${name}
+           COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER}
+                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${name}.cpp
+                   -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include "-DEXPECTED=${expected}" -DMAX_LINES=30
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/run_compile_fail.cmake)
+endfunction()
+phasemesh_compile_fail_test(wrong_image "the image type needs category(i, j)")
+phasemesh_compile_fail_test(wrong_mesh "the mesh's points must be the Point_2")

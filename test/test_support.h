@@ -4,6 +4,7 @@
 #ifndef PHASEMESH_TEST_SUPPORT_H
 #define PHASEMESH_TEST_SUPPORT_H
 
+#include <phasemesh/image_sampling_archetype.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/internal/property_maps.h>
 #include <phasemesh/label_image.h>
@@ -51,25 +52,9 @@ inline phasemesh::Label_image small_label_image(double size) {
   return image;
 }
 
-/// A model of ImageSamplingTraits with exactly what the concept documents and
-/// nothing more: no copy, no default construction, no colours, no raw data.
-class Image_sampling_archetype {
-public:
-  explicit Image_sampling_archetype(const phasemesh::Label_image& image)
-    : image_(image) {}
-  Image_sampling_archetype(const Image_sampling_archetype&) = delete;
-  Image_sampling_archetype& operator=(const Image_sampling_archetype&) = delete;
-
-  std::size_t width() const { return image_.width(); }
-  std::size_t height() const { return image_.height(); }
-  std::size_t category(std::size_t i, std::size_t j) const { return image_.category(i, j); }
-  std::size_t number_of_categories() const { return image_.number_of_categories(); }
-  double physical_width() const { return image_.physical_width(); }
-  double physical_height() const { return image_.physical_height(); }
-
-private:
-  phasemesh::Label_image image_;
-};
+/// The installed archetype of ImageSamplingTraits (exactly what the concept
+/// documents and nothing more), built from a Label_image.
+using phasemesh::Image_sampling_archetype;
 
 inline nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);

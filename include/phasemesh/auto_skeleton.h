@@ -67,6 +67,7 @@
 
 #include <phasemesh/acceptance_criteria.h>
 #include <phasemesh/category_runs.h>
+#include <phasemesh/concepts.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/grid_skeleton.h>
 #include <phasemesh/modifier_visitor.h>
@@ -213,9 +214,11 @@ void report_step(Visitor& visitor, Auto_skeleton_report& report, Auto_step step,
 
 } // namespace internal
 
-template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
-Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
-                                   const NamedParameters& np = parameters::default_values()) {
+namespace internal {
+
+template <class Mesh, class NamedParameters>
+Auto_skeleton_report auto_skeleton_worker(Mesh& mesh, const Category_runs& runs,
+                                   const NamedParameters& np) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Clock = std::chrono::steady_clock;
@@ -334,12 +337,22 @@ Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
   return report;
 }
 
+} // namespace internal
+
+template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
+Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
+                                   const NamedParameters& np = parameters::default_values()) {
+  if constexpr (check_skeleton_mesh<Mesh>()) return internal::auto_skeleton_worker(mesh, runs, np);
+  else return Auto_skeleton_report();
+}
+
 /// auto_skeleton over an image: the same, with Category_runs(image).
 template <class Mesh, class ImageSamplingTraits, class NamedParameters = parameters::Default_named_parameters,
           class = std::enable_if_t<!std::is_same<ImageSamplingTraits, Category_runs>::value>>
 Auto_skeleton_report auto_skeleton(Mesh& mesh, const ImageSamplingTraits& image,
                                    const NamedParameters& np = parameters::default_values()) {
-  return auto_skeleton(mesh, Category_runs(image), np);
+  if constexpr (check_skeleton_mesh<Mesh>()) return auto_skeleton(mesh, Category_runs(image), np);
+  else return Auto_skeleton_report();
 }
 
 } // namespace phasemesh

@@ -20,6 +20,7 @@
 #define PHASEMESH_CATEGORY_RUNS_H
 
 #include <phasemesh/assertions.h>
+#include <phasemesh/concepts.h>
 #include <phasemesh/domain.h>
 #include <phasemesh/exceptions.h>
 
@@ -46,35 +47,8 @@ public:
   /// Invalid_parameter if the image's sizes are out of range or a category
   /// is not below number_of_categories().
   template <class ImageSamplingTraits>
-  explicit Category_runs(const ImageSamplingTraits& image) : domain_(domain_of(image)) {
-    number_of_categories_ = std::size_t(image.number_of_categories());
-    const std::size_t nx = domain_.pixels_x, ny = domain_.pixels_y;
-    row_begin_.reserve(ny + 1);
-    for (std::size_t j = 0; j < ny; ++j) {
-      row_begin_.push_back(runs_.size());
-      for (std::size_t i = 0; i < nx; ++i) {
-        const std::size_t c = std::size_t(image.category(i, j));
-        if (c >= number_of_categories_)
-          throw Invalid_parameter("pixel (" + std::to_string(i) + ", " + std::to_string(j) +
-                                  ") has category " + std::to_string(c) + ", but the image has " +
-                                  std::to_string(number_of_categories_) + " categories");
-        if (i == 0 || runs_.back().category != c)
-          runs_.push_back(Run{std::uint32_t(i), Category(c)});
-      }
-    }
-    row_begin_.push_back(runs_.size());
-    // Groups of consecutive rows with the same runs.
-    group_first_.resize(ny);
-    group_end_.resize(ny);
-    for (std::size_t j = 0; j < ny; ++j)
-      group_first_[j] = std::uint32_t(j > 0 && same_runs(j - 1, j) ? group_first_[j - 1] : j);
-    for (std::size_t j = ny; j-- > 0;)
-      group_end_[j] = std::uint32_t(j + 1 < ny && group_first_[j + 1] == group_first_[j] ? group_end_[j + 1] : j + 1);
-    for (std::size_t j = 1; j < ny; ++j)
-      if (group_first_[j] == j) note_changes(j - 1, j);
-    band_starts_.push_back(Band_start{std::uint32_t(ny), 0, 0, std::uint32_t(changes_.size())}); // sentinel
-    build_strips();
-    build_blocks();
+  explicit Category_runs(const ImageSamplingTraits& image) {
+    if constexpr (check_image_sampling_traits<ImageSamplingTraits>()) build(image);
   }
 
   /// The image's domain: physical size and pixel counts.
@@ -178,6 +152,39 @@ public:
   static constexpr std::size_t block_size = 16;
 
 private:
+  template <class ImageSamplingTraits>
+  void build(const ImageSamplingTraits& image) {
+    domain_ = domain_of(image);
+    number_of_categories_ = std::size_t(image.number_of_categories());
+    const std::size_t nx = domain_.pixels_x, ny = domain_.pixels_y;
+    row_begin_.reserve(ny + 1);
+    for (std::size_t j = 0; j < ny; ++j) {
+      row_begin_.push_back(runs_.size());
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t c = std::size_t(image.category(i, j));
+        if (c >= number_of_categories_)
+          throw Invalid_parameter("pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                                  ") has category " + std::to_string(c) + ", but the image has " +
+                                  std::to_string(number_of_categories_) + " categories");
+        if (i == 0 || runs_.back().category != c)
+          runs_.push_back(Run{std::uint32_t(i), Category(c)});
+      }
+    }
+    row_begin_.push_back(runs_.size());
+    // Groups of consecutive rows with the same runs.
+    group_first_.resize(ny);
+    group_end_.resize(ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      group_first_[j] = std::uint32_t(j > 0 && same_runs(j - 1, j) ? group_first_[j - 1] : j);
+    for (std::size_t j = ny; j-- > 0;)
+      group_end_[j] = std::uint32_t(j + 1 < ny && group_first_[j + 1] == group_first_[j] ? group_end_[j + 1] : j + 1);
+    for (std::size_t j = 1; j < ny; ++j)
+      if (group_first_[j] == j) note_changes(j - 1, j);
+    band_starts_.push_back(Band_start{std::uint32_t(ny), 0, 0, std::uint32_t(changes_.size())}); // sentinel
+    build_strips();
+    build_blocks();
+  }
+
   static constexpr Category mixed = Category(-1);
 
   // Blocks of block_size x block_size pixels: the category of each (or

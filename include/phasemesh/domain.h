@@ -9,6 +9,7 @@
 #ifndef PHASEMESH_DOMAIN_H
 #define PHASEMESH_DOMAIN_H
 
+#include <phasemesh/concepts.h>
 #include <phasemesh/exceptions.h>
 
 #include <cmath>
@@ -103,11 +104,13 @@ inline void check_domain(const Domain& d) {
 template <class ImageSamplingTraits>
 Domain domain_of(const ImageSamplingTraits& image) {
   Domain d;
-  d.width = double(image.physical_width());
-  d.height = double(image.physical_height());
-  d.pixels_x = std::size_t(image.width());
-  d.pixels_y = std::size_t(image.height());
-  check_domain(d);
+  if constexpr (check_image_sampling_traits<ImageSamplingTraits>()) {
+    d.width = double(image.physical_width());
+    d.height = double(image.physical_height());
+    d.pixels_x = std::size_t(image.width());
+    d.pixels_y = std::size_t(image.height());
+    check_domain(d);
+  }
   return d;
 }
 

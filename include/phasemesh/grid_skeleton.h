@@ -35,6 +35,7 @@
 #ifndef PHASEMESH_GRID_SKELETON_H
 #define PHASEMESH_GRID_SKELETON_H
 
+#include <phasemesh/concepts.h>
 #include <phasemesh/domain.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/named_function_parameters.h>
@@ -59,10 +60,12 @@ enum class Element_shape { quadrilateral, triangle };
 /// How the cells of a triangle grid are cut (OOF2's TriSkeleton arrangement).
 enum class Arrangement { conservative, liberal, moderate, middling, anarchic };
 
-template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
-void make_grid_skeleton(Mesh& mesh, const Domain& domain, std::size_t x_elements,
+namespace internal {
+
+template <class Mesh, class NamedParameters>
+void make_grid_skeleton_worker(Mesh& mesh, const Domain& domain, std::size_t x_elements,
                         std::size_t y_elements,
-                        const NamedParameters& np = parameters::default_values()) {
+                        const NamedParameters& np) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Point = typename Mesh::Point;
@@ -137,6 +140,15 @@ void make_grid_skeleton(Mesh& mesh, const Domain& domain, std::size_t x_elements
   pinned_map(grid);
   assign_boundary_mobility(grid, domain);
   mesh = std::move(grid);
+}
+
+} // namespace internal
+
+template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
+void make_grid_skeleton(Mesh& mesh, const Domain& domain, std::size_t x_elements,
+                        std::size_t y_elements,
+                        const NamedParameters& np = parameters::default_values()) {
+  if constexpr (check_skeleton_mesh<Mesh>()) internal::make_grid_skeleton_worker(mesh, domain, x_elements, y_elements, np);
 }
 
 } // namespace phasemesh

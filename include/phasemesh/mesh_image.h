@@ -63,6 +63,7 @@
 #define PHASEMESH_MESH_IMAGE_H
 
 #include <phasemesh/category_runs.h>
+#include <phasemesh/concepts.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/mesh_image/mesh_optimization.h>
 #include <phasemesh/modifier_visitor.h>
@@ -182,9 +183,11 @@ Mesh to_skeleton(const Work_mesh& w, const Settings& s, const Domain& domain) {
 } // namespace mesh_image
 } // namespace internal
 
-template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
-Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
-                             const NamedParameters& np = parameters::default_values()) {
+namespace internal {
+
+template <class Mesh, class NamedParameters>
+Mesh_image_report mesh_image_worker(Mesh& mesh, const Category_runs& runs,
+                             const NamedParameters& np) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Clock = std::chrono::steady_clock;
@@ -377,12 +380,22 @@ Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
   return report;
 }
 
+} // namespace internal
+
+template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
+Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
+                             const NamedParameters& np = parameters::default_values()) {
+  if constexpr (check_skeleton_mesh<Mesh>()) return internal::mesh_image_worker(mesh, runs, np);
+  else return Mesh_image_report();
+}
+
 /// mesh_image over an image: the same, with Category_runs(image).
 template <class Mesh, class ImageSamplingTraits, class NamedParameters = parameters::Default_named_parameters,
           class = std::enable_if_t<!std::is_same<ImageSamplingTraits, Category_runs>::value>>
 Mesh_image_report mesh_image(Mesh& mesh, const ImageSamplingTraits& image,
                              const NamedParameters& np = parameters::default_values()) {
-  return mesh_image(mesh, Category_runs(image), np);
+  if constexpr (check_skeleton_mesh<Mesh>()) return mesh_image(mesh, Category_runs(image), np);
+  else return Mesh_image_report();
 }
 
 } // namespace phasemesh
