@@ -13,11 +13,11 @@
 // exact pixel boundaries and with boundaries simplified at 0.5, 1, 2 and 3
 // pixels (--quick: 1 and 2). `seconds` is the median of N runs (default 5;
 // Epeck in --quick mode: 1) of the meshing alone, the image already read.
-#include "mesh2_baseline.h"
 
 #include <phasemesh/auto_skeleton.h>
 #include <phasemesh/io/png_picture.h>
 #include <phasemesh/io/read_image.h>
+#include <phasemesh/mesh_2_baseline.h>
 #include <phasemesh/mesh_image.h>
 #include <phasemesh/skeleton_statistics.h>
 
@@ -210,12 +210,11 @@ void compare(const phasemesh::Label_image& image, const std::string& name, bool 
   };
   const std::vector<double> tolerances = quick ? std::vector<double>{0, 1, 2} : std::vector<double>{0, 0.5, 1, 2, 3};
   for (double tol : tolerances) {
-    phasemesh_benchmark::Mesh2_options options;
-    options.size = maxscale;
-    options.simplify_tolerance = tol;
     Mesh mesh;
     const double seconds = median_seconds<Mesh>(repeats, [&] {
-      return phasemesh_benchmark::mesh2_baseline<Mesh>(image, options);
+      Mesh out;
+      phasemesh::mesh_2_baseline(out, runs, params::max_size(maxscale).simplification_tolerance(tol));
+      return out;
     }, mesh);
     std::snprintf(p, sizeof(p), "size %.4g shape 0.125%s", maxscale,
                   tol > 0 ? (" tolerance " + std::to_string(tol).substr(0, 3) + " px").c_str() : " merged runs");

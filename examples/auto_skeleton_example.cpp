@@ -15,6 +15,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <cstddef>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -46,8 +47,8 @@ int main(int argc, char** argv) {
     }
     phasemesh::write_gmsh(msh, mesh);
     phasemesh::write_png(png, mesh, image);
-    std::printf("%zu elements in %.3f s; wrote %s and %s\n", mesh.number_of_faces(), report.seconds, msh.c_str(),
-                png.c_str());
+    std::printf("%zu elements in %.3f s; wrote %s and %s\n", std::size_t(mesh.number_of_faces()), report.seconds,
+                msh.c_str(), png.c_str());
   } catch (const phasemesh::Error& e) {
     std::cerr << "auto_skeleton_example: " << e.what() << '\n';
     return 1;

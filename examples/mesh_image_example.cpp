@@ -16,6 +16,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <cstddef>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
     phasemesh::write_gmsh(msh, mesh);
     phasemesh::write_png(png, mesh, image);
     std::printf("%zu elements (%zu quads), homogeneity index %.4f, in %.3f s; wrote %s and %s\n",
-                mesh.number_of_faces(), phasemesh::number_of_faces_of_degree(mesh, 4), report.homogeneity_index,
+                std::size_t(mesh.number_of_faces()), phasemesh::number_of_faces_of_degree(mesh, 4),
+                report.homogeneity_index,
                 report.seconds, msh.c_str(), png.c_str());
   } catch (const std::exception& e) {
     std::cerr << "mesh_image_example: " << e.what() << '\n';

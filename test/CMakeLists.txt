@@ -17,7 +17,7 @@ add_executable(phasemesh_tests
   test_mesh_image.cpp)
 target_link_libraries(phasemesh_tests PRIVATE phasemesh::io phasemesh::relax Catch2::Catch2WithMain)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(phasemesh_tests PRIVATE -Wall -Wextra)
+  target_compile_options(phasemesh_tests PRIVATE -Wall -Wextra $<$<BOOL:${PHASEMESH_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 target_compile_definitions(phasemesh_tests PRIVATE
   PHASEMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -48,7 +48,7 @@ endforeach()
 add_library(phasemesh_header_checks OBJECT ${PHASEMESH_HEADER_CHECKS})
 target_link_libraries(phasemesh_header_checks PRIVATE phasemesh::io phasemesh::relax)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(phasemesh_header_checks PRIVATE -Wall -Wextra)
+  target_compile_options(phasemesh_header_checks PRIVATE -Wall -Wextra $<$<BOOL:${PHASEMESH_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
 if(TARGET phasemesh_tool)
@@ -81,3 +81,14 @@ function(phasemesh_compile_fail_test name expected)
 endfunction()
 phasemesh_compile_fail_test(wrong_image "the image type needs category(i, j)")
 phasemesh_compile_fail_test(wrong_mesh "the mesh's points must be the Point_2")
+
+
+# The manual (doc/Doxyfile) builds without a warning: doxygen fails on one.
+find_program(PHASEMESH_DOXYGEN doxygen)
+if(PHASEMESH_DOXYGEN)
+  add_test(NAME manual
+           COMMAND sh -c "(cat doc/Doxyfile; echo OUTPUT_DIRECTORY=${CMAKE_CURRENT_BINARY_DIR}/manual) | ${PHASEMESH_DOXYGEN} -"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME manual COMMAND sh -c "echo 'doxygen not found (scripts/install-deps installs it)'; exit 1")
+endif()

@@ -1,5 +1,5 @@
 // test/test_auto.cpp -- the automatic skeleton (OOF2's Auto, the paper's
-// Fig. 12) and the PNG picture: grid sizes of reference/oof2-method.md
+// Fig. 12) and the PNG picture: grid sizes of doc/method.md
 // section 2.2, OOF2's CHK6, the #7 baseline against OOF2 2.3.3's measured
 // Auto on nine images, the invariants after every step, the strong guarantee
 // and the parameter checks, over Epick, Epeck and Simple_cartesian<double>.
@@ -87,7 +87,7 @@ double median(std::vector<double> v) {
 } // namespace
 
 TEST_CASE("auto grid sizes follow OOF2's rule", "[auto]") {
-  // reference/oof2-method.md 2.2: 150 px, maxscale 150, minscale 10 -> 1x1 and ceil(log2 15) = 4
+  // doc/method.md 2.2: 150 px, maxscale 150, minscale 10 -> 1x1 and ceil(log2 15) = 4
   Auto_grid g = phasemesh::auto_grid(domain(20, 20, 150, 150), 150, 10, Units::pixel);
   CHECK(g.x_elements == 1);
   CHECK(g.y_elements == 1);
@@ -163,7 +163,14 @@ TEMPLATE_TEST_CASE("CHK6: auto on small.ppm at 20 x 20 is OOF2's realisation", "
   std::size_t still_pinned = 0;
   for (auto v : mesh.vertices()) still_pinned += get(pinned, v) ? 1 : 0;
   CHECK(still_pinned == 0);
-  CHECK(std::isnan(phasemesh::auto_skeleton(mesh, runs, params::maxscale(150).minscale(10)).steps[0].homogeneity_index));
+  // The report's index is the final skeleton's, with a visitor (its last step's) and without.
+  CHECK(report.homogeneity_index == s.homogeneity_index);
+  Mesh quiet;
+  const auto plain = phasemesh::auto_skeleton(quiet, runs, params::maxscale(150).minscale(10));
+  CHECK(std::isnan(plain.steps[0].homogeneity_index));
+  CHECK(std::abs(plain.homogeneity_index - phasemesh::skeleton_statistics(quiet, runs).homogeneity_index) <= 1e-12);
+  CHECK(std::isnan(
+      phasemesh::auto_skeleton(quiet, runs, params::maxscale(150).minscale(10).report_homogeneity(false)).homogeneity_index));
 }
 
 TEMPLATE_TEST_CASE("CHK6: every node OOF2's Auto pinned is a node of our snap-refined skeleton", "[auto][oof2]",

@@ -634,7 +634,7 @@ TEMPLATE_TEST_CASE("OOF2's worked transition-point examples on modbase", "[trans
   using Point = typename TestType::Point_2;
   const TestType gt;
   const Category_runs runs(small_label_image(20));
-  // reference/oof2-refinement-rules.md 10.11: directed edge, fractions of its
+  // doc/method.md section 1.6: directed edge, fractions of its
   // transition points at minlength 0.1 and 2.0 pixels.
   struct Example {
     Point a, b;

@@ -137,7 +137,7 @@ TEST_CASE("labels: the grey value is the category", "[image][labels]") {
 }
 
 TEST_CASE("OOF2's images: one category per colour, in increasing colour value", "[image][oof2]") {
-  // Pixel counts per colour from ../shared/images/README.md, in colour order.
+  // Pixel counts per colour, in colour order, counted independently of phasemesh when the images were collected.
   const std::map<std::string, std::vector<std::size_t>> expected{
       {"small.ppm", {2585, 2947, 4795, 1001, 370, 2404, 3617, 4781}},
       {"composition.png", {1428, 1698, 3060, 760, 2408, 646}},
@@ -165,7 +165,7 @@ TEST_CASE("small_categories.pgm with labels is OOF2's numbering of small.ppm", "
   const Label_image colours = phasemesh::read_label_image(bundled("small.ppm"));
   REQUIRE(oof2.width() == 150);
   REQUIRE(oof2.number_of_categories() == 8);
-  // OOF2's category -> colour (../shared/oof2-reference/README.md).
+  // OOF2's category -> colour (test/data/oof2-reference/README.md).
   const std::uint32_t oof2_colour[8] = {0xF800F8, 0xF8FCF8, 0x000000, 0x0000F8,
                                         0x00FC00, 0x00FCF8, 0xF8FC00, 0xF80000};
   std::size_t mismatches = 0;

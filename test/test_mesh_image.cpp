@@ -13,9 +13,15 @@
 
 #include <phasemesh/grid_skeleton.h>
 #include <phasemesh/is_valid_skeleton.h>
+#include <phasemesh/mesh_2_baseline.h>
 #include <phasemesh/mesh_image.h>
 #include <phasemesh/skeleton_statistics.h>
 
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -321,4 +327,74 @@ TEMPLATE_TEST_CASE("mesh_image refuses bad parameters and leaves the mesh as it 
   for (double s : {0.0, -3.0, nan, 1e-4})
     CHECK_THROWS_AS(phasemesh::mesh_image(mesh, runs, params::max_size(s)), phasemesh::Invalid_parameter);
   CHECK(fingerprint(mesh) == before);
+}
+
+namespace {
+
+/// An independent count for mesh_2_baseline: CGAL Mesh_2 on the maximal
+/// axis-parallel runs of boundary pixel edges, found row by row and column by
+/// column (square pixels), refined with the same criteria.
+std::size_t merged_runs_mesh_2_triangles(const Category_runs& runs, double shape, double size) {
+  using K = Epick;
+  using Tds = CGAL::Triangulation_data_structure_2<CGAL::Delaunay_mesh_vertex_base_2<K>, CGAL::Delaunay_mesh_face_base_2<K>>;
+  using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+  const long w = long(runs.width()), h = long(runs.height());
+  auto label = [&](long i, long j) {
+    return i < 0 || j < 0 || i >= w || j >= h ? std::size_t(-1) : std::size_t(runs.category(std::size_t(i), std::size_t(j)));
+  };
+  Cdt cdt;
+  for (long y = 0; y <= h; ++y) // horizontal edges on line y
+    for (long x = 0; x < w;) {
+      if (label(x, y - 1) == label(x, y)) { ++x; continue; }
+      long end = x + 1;
+      while (end < w && label(end, y - 1) != label(end, y)) ++end;
+      cdt.insert_constraint(K::Point_2(double(x), double(y)), K::Point_2(double(end), double(y)));
+      x = end;
+    }
+  for (long x = 0; x <= w; ++x) // vertical edges on line x
+    for (long y = 0; y < h;) {
+      if (label(x - 1, y) == label(x, y)) { ++y; continue; }
+      long end = y + 1;
+      while (end < h && label(x - 1, end) != label(x, end)) ++end;
+      cdt.insert_constraint(K::Point_2(double(x), double(y)), K::Point_2(double(x), double(end)));
+      y = end;
+    }
+  CGAL::refine_Delaunay_mesh_2(cdt, CGAL::Delaunay_mesh_size_criteria_2<Cdt>(shape, size));
+  return cdt.number_of_faces();
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("mesh_2_baseline: CGAL Mesh_2 on merged pixel runs, as a valid skeleton in every kernel",
+                   "[mesh_image][mesh_2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Label_image image = phasemesh::read_label_image(bundled("ellipses484.png"));
+  const Category_runs runs(image);
+  // Exact boundaries: every triangle inside one phase, Mesh_2's angle bound,
+  // and the count of an independent CDT of the merged runs within 5 %.
+  Mesh exact;
+  const auto report = phasemesh::mesh_2_baseline(exact, runs, params::max_size(60.0));
+  REQUIRE(phasemesh::is_valid_skeleton(exact, runs.domain()));
+  CHECK(shape_problems(exact, 20.7, 60 * runs.domain().pixel_width()) == "");
+  const phasemesh::Skeleton_statistics s = phasemesh::skeleton_statistics(exact, runs);
+  CHECK(s.homogeneity_index >= 1 - 1e-12);
+  CHECK(s.quads == 0);
+  const std::size_t independent = merged_runs_mesh_2_triangles(runs, 0.125, 60);
+  INFO("mesh_2_baseline " << exact.number_of_faces() << " triangles, independent CDT " << independent);
+  CHECK(std::abs(double(exact.number_of_faces()) - double(independent)) <= 0.05 * double(independent));
+  CHECK(report.constraint_nodes > 1000);
+  // Simplified at 2 px: fewer triangles, still valid, the index a little below 1.
+  Mesh simplified;
+  phasemesh::mesh_2_baseline(simplified, image, params::max_size(60.0).simplification_tolerance(2.0));
+  REQUIRE(phasemesh::is_valid_skeleton(simplified, runs.domain()));
+  CHECK(simplified.number_of_faces() < exact.number_of_faces());
+  const double index = phasemesh::skeleton_statistics(simplified, runs).homogeneity_index;
+  CHECK((index > 0.99 && index < 1));
+  // Bad parameters: refused, the mesh untouched.
+  const std::string before = fingerprint(exact);
+  CHECK_THROWS_AS(phasemesh::mesh_2_baseline(exact, runs, params::shape_bound(0.3)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::mesh_2_baseline(exact, runs, params::max_size(-1.0)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::mesh_2_baseline(exact, runs, params::simplification_tolerance(-1.0)),
+                  phasemesh::Invalid_parameter);
+  CHECK(fingerprint(exact) == before);
 }

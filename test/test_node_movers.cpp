@@ -340,7 +340,7 @@ TEMPLATE_TEST_CASE("modifiers report to a visitor", "[visitor]", PHASEMESH_TEST_
 // line is uniform (the problem is symmetric in y), so each element strains
 // uniformly, which Q4 elements represent exactly, and the x stresses of the
 // two elements balance: c11 d / wl + ol = -c11 d / wr + or, with wl and wr the
-// widths and ol, or the offsets' xx terms (reference/oof2-method.md 3.14):
+// widths and ol, or the offsets' xx terms (doc/method.md 3.14):
 //   o_xx = 2 gamma alpha (1 + e) e + 0.5 gamma (1 - alpha) (xx - yy) / (2 (xx + yy)).
 TEMPLATE_TEST_CASE("relax moves the middle of two elements as derived by hand", "[relax]", PHASEMESH_TEST_KERNELS) {
   using Mesh = phasemesh::Skeleton<TestType>;

@@ -72,7 +72,7 @@ TEMPLATE_TEST_CASE("CHK3/CHK4: Refine reproduces OOF2's reference skeletons", "[
 
 TEMPLATE_TEST_CASE("the other refinements match OOF2's node and element counts", "[refine][oof2]",
                    PHASEMESH_TEST_KERNELS) {
-  // reference/oof2-refinement-rules.md, sections 9 and 10.12 (counts only:
+  // doc/method.md sections 3.7-3.8 (counts only:
   // these reference skeletons are not in the repository).
   using Mesh = phasemesh::Skeleton<TestType>;
   struct Count_case {
@@ -277,7 +277,7 @@ TEMPLATE_TEST_CASE("snap_refine is refine with transition points, and refine is 
 
 TEMPLATE_TEST_CASE("snap refine at minlength 2 averages the marks of the two sides", "[refine][oof2]",
                    PHASEMESH_TEST_KERNELS) {
-  // reference/oof2-refinement-rules.md 10.8: on segment 22-31 of modbase the
+  // doc/method.md section 3.7 (marks merged from a segment's two elements): on segment 22-31 of modbase the
   // two sides give 0.28 and 0.3333 and, at minlength 2.0, are averaged to
   // 0.30667: the node (10, 6.733333), which is in OOF2's snaprefine_2.
   using Mesh = phasemesh::Skeleton<TestType>;

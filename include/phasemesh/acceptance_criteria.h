@@ -1,5 +1,5 @@
 // phasemesh/acceptance_criteria.h -- OOF2's acceptance criteria for trial
-// changes (reference/oof2-method.md section 1.7), shared by every modifier
+// changes (doc/method.md section 1.7), shared by every modifier
 // that proposes changes: the node movers and the topology modifiers.
 //
 // A change replaces some elements by others (or moves nodes, which replaces

@@ -1,5 +1,5 @@
 // phasemesh/anneal.h -- Anneal: random node moves kept when the energy drops
-// (OOF2's Anneal, reference/oof2-method.md section 3.3; the paper's Table I).
+// (OOF2's Anneal, doc/method.md section 3.3; the paper's Table I).
 //
 //   anneal(mesh, runs, np) -> Node_move_report
 //

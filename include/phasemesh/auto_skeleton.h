@@ -1,6 +1,6 @@
 // phasemesh/auto_skeleton.h -- the automatic skeleton: the paper's "Automatic
 // Mesh Generation" (Fig. 12), OOF2 2.3's OOF.Skeleton.Auto
-// (reference/oof2-method.md sections 2.2 and 4).
+// (doc/method.md sections 2.2 and 4).
 //
 //   auto_skeleton(mesh, runs, np) -> Auto_skeleton_report
 //   auto_skeleton(mesh, image, np)   (any ImageSamplingTraits model)
@@ -51,9 +51,14 @@
 //   step(Auto_step, mesh) after each step, with the number of elements, the
 //   homogeneity index, the step's time and the skeleton so far, and each
 //   modifier's
-//   started/progress/finished calls (phasemesh/modifier_visitor.h). The
-//   homogeneity index is measured only when a visitor is given (otherwise it
-//   is NaN in the report), and that measurement is not counted in `seconds`;
+//   started/progress/finished calls (phasemesh/modifier_visitor.h). Each
+//   step's homogeneity index is measured only when a visitor is given
+//   (otherwise it is NaN in the step's report), and that measurement is not
+//   counted in `seconds`;
+// - report_homogeneity: bool, default true: the report's homogeneity_index
+//   is the final skeleton's (one measurement of its elements after the last
+//   step, not counted in `seconds`; free when a visitor measured the last
+//   step); false leaves it NaN;
 // - geom_traits.
 //
 // Throws Invalid_parameter, leaving `mesh` untouched, for a scale that is not
@@ -154,6 +159,9 @@ struct Auto_skeleton_report {
   std::size_t refinements = 0;                ///< nrefine
   std::vector<Auto_step> steps;
   double seconds = 0; ///< the sum of the steps' times
+  /// The homogeneity index of the skeleton returned (NaN with
+  /// report_homogeneity(false)); its measurement is not in `seconds`.
+  double homogeneity_index = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The grid and the number of refinements auto_skeleton uses (section 2.2).
@@ -236,6 +244,7 @@ Auto_skeleton_report auto_skeleton_worker(Mesh& mesh, const Category_runs& runs,
   const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
   constexpr bool measure =
       !parameters::is_default_parameter<NamedParameters, CGAL::internal_np::visitor_t>::value;
+  const bool report_index = choose_parameter(get_parameter(np, internal_np::report_homogeneity), true);
   auto visitor = choose_parameter(get_parameter(np, CGAL::internal_np::visitor), Auto_skeleton_visitor());
 
   if (!(threshold > 0 && threshold <= 1)) throw Invalid_parameter("the threshold must be in (0, 1]");
@@ -332,7 +341,15 @@ Auto_skeleton_report auto_skeleton_worker(Mesh& mesh, const Category_runs& runs,
     for (auto v : pinned_here) put(pinned, v, false);
     finish("unpin");
   }
-  if (!steps.smooth) assign_element_measures(work, measure_elements(work, runs, pnp::geom_traits(gt)));
+  if (!steps.smooth) {
+    const std::vector<Element_measure> measures = measure_elements(work, runs, pnp::geom_traits(gt));
+    assign_element_measures(work, measures);
+    if (report_index) report.homogeneity_index = statistics_of(work, measures, domain).homogeneity_index;
+  } else if (report_index) {
+    report.homogeneity_index = measure && !report.steps.empty()
+                                   ? report.steps.back().homogeneity_index
+                                   : skeleton_statistics(work, runs, pnp::geom_traits(gt)).homogeneity_index;
+  }
   mesh = std::move(work);
   return report;
 }

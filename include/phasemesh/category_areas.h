@@ -1,6 +1,6 @@
 // phasemesh/category_areas.h -- the exact area of each pixel category inside
 // an element (OOF2's CSkeletonElement::categoryAreas,
-// reference/oof2-method.md section 1.4; the paper's eq. 4).
+// doc/method.md section 1.4; the paper's eq. 4).
 //
 // category_areas(corners, n, runs, gt) measures a legal element (a convex,
 // counter-clockwise triangle or quadrilateral, phasemesh/legality.h) against

@@ -1,5 +1,5 @@
 // phasemesh/element_targets.h -- which elements a topology modifier works on
-// (OOF2's SkelModTargets, reference/oof2-method.md section 3.1).
+// (OOF2's SkelModTargets, doc/method.md section 3.1).
 #ifndef PHASEMESH_ELEMENT_TARGETS_H
 #define PHASEMESH_ELEMENT_TARGETS_H
 

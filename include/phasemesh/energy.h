@@ -1,5 +1,5 @@
 // phasemesh/energy.h -- the element energies that drive every modifier
-// (reference/oof2-method.md section 1.5; the paper's eqs. 1-3 and 6).
+// (doc/method.md section 1.5; the paper's eqs. 1-3 and 6).
 //
 // - Shape energy, triangle (eq. 1): E = 1 - 4 sqrt(3) A / (L0^2 + L1^2 + L2^2);
 //   0 for an equilateral triangle, 1 - sqrt(3)/2 for a right isosceles one.
@@ -15,8 +15,10 @@
 // Energies are function objects over an Element_view: the corners of one
 // element, the traits to measure them with, and its homogeneity, computed
 // only when an energy asks for it (or supplied by a caller's cache). They
-// never walk the mesh. A user energy is any function object with
-// `double operator()(const Element_view<GeomTraits>&) const`.
+// never walk the mesh. Every modifier uses the effective energy with the
+// alpha it is given; none takes another energy (a function object of the same
+// form) yet, so these are the measures to evaluate elements with, not a
+// customisation point.
 #ifndef PHASEMESH_ENERGY_H
 #define PHASEMESH_ENERGY_H
 

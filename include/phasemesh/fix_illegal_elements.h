@@ -1,6 +1,6 @@
 // phasemesh/fix_illegal_elements.h -- Fix Illegal Elements: move nodes of
 // illegal elements until none is left (OOF2's FixIllegal in vigilante.py,
-// reference/oof2-method.md section 3.13).
+// doc/method.md section 3.13).
 //
 //   fix_illegal_elements(mesh, runs, np) -> Fix_illegal_report
 //

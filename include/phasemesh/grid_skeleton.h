@@ -1,5 +1,5 @@
 // phasemesh/grid_skeleton.h -- the initial skeleton: a regular grid of quads or
-// triangles over the domain (OOF2's OOF.Skeleton.New, reference/oof2-method.md
+// triangles over the domain (OOF2's OOF.Skeleton.New, doc/method.md
 // section 2.1).
 //
 // make_grid_skeleton(mesh, domain, m, n, np) replaces the content of `mesh`
@@ -148,7 +148,8 @@ template <class Mesh, class NamedParameters = parameters::Default_named_paramete
 void make_grid_skeleton(Mesh& mesh, const Domain& domain, std::size_t x_elements,
                         std::size_t y_elements,
                         const NamedParameters& np = parameters::default_values()) {
-  if constexpr (check_skeleton_mesh<Mesh>()) internal::make_grid_skeleton_worker(mesh, domain, x_elements, y_elements, np);
+  if constexpr (check_skeleton_mesh<Mesh>())
+    internal::make_grid_skeleton_worker(mesh, domain, x_elements, y_elements, np);
 }
 
 } // namespace phasemesh

@@ -1,5 +1,5 @@
 // phasemesh/homogeneity.h -- the homogeneity of an element and its dominant
-// category (OOF2's c_homogeneity, reference/oof2-method.md section 1.4; the
+// category (OOF2's c_homogeneity, doc/method.md section 1.4; the
 // paper's eqs. 4-5).
 //
 //   H = max over categories c of area_c / element area, capped at 1;

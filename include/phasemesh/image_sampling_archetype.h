@@ -40,7 +40,8 @@ public:
 
   /// A copy of the pixels, sizes and categories of any model of
   /// ImageSamplingTraits.
-  template <class ImageSamplingTraits, class = std::enable_if_t<!std::is_same<ImageSamplingTraits, Image_sampling_archetype>::value>>
+  template <class ImageSamplingTraits,
+            class = std::enable_if_t<!std::is_same<ImageSamplingTraits, Image_sampling_archetype>::value>>
   explicit Image_sampling_archetype(const ImageSamplingTraits& image)
       : width_(std::size_t(image.width())), height_(std::size_t(image.height())),
         number_of_categories_(std::size_t(image.number_of_categories())),

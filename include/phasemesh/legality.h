@@ -1,6 +1,6 @@
 // phasemesh/legality.h -- the legality of an element (OOF2's
 // CSkeletonTriangle::illegal and CSkeletonQuad::illegal,
-// reference/oof2-method.md section 1.3).
+// doc/method.md section 1.3).
 //
 // An element is illegal if it is not a triangle or a quadrilateral, or
 // - a triangle whose corners do not make a left turn (area <= 0), or

@@ -1,6 +1,6 @@
 // phasemesh/merge_triangles.h -- Merge Triangles: join pairs of triangles of
 // one phase into quadrilaterals (OOF2's MergeTriangles,
-// reference/oof2-method.md section 3.10; the paper's Table I).
+// doc/method.md section 3.10; the paper's Table I).
 //
 //   merge_triangles(mesh, runs, np) -> Topology_report
 //

@@ -1,5 +1,5 @@
 // phasemesh/node_targets.h -- which nodes a node mover tries to move
-// (OOF2's FiddleNodesTargets and Snap Nodes targets, reference/oof2-method.md
+// (OOF2's FiddleNodesTargets and Snap Nodes targets, doc/method.md
 // section 3.1), and iteration control for Anneal and Smooth (section 3.2).
 //
 // Pinned nodes and corners (nodes that cannot move in x or y) are never

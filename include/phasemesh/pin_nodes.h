@@ -1,5 +1,5 @@
 // phasemesh/pin_nodes.h -- pinning nodes so that no modifier moves them
-// (OOF2's OOF.Skeleton.PinNodes, reference/oof2-method.md section 1.2).
+// (OOF2's OOF.Skeleton.PinNodes, doc/method.md section 1.2).
 //
 // pin_nodes / unpin_nodes set v:pinned for the given node indices (mesh
 // order); unpin_all_nodes clears it; pin_internal_boundary_nodes pins every

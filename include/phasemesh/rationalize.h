@@ -1,6 +1,6 @@
 // phasemesh/rationalize.h -- Rationalize: remove badly shaped features
 // (OOF2's Rationalize in rationalize.py, rationalshort.py, rationalwide.py
-// and rationalsharp.py; reference/oof2-method.md section 3.12; the paper's
+// and rationalsharp.py; doc/method.md section 3.12; the paper's
 // Table I "Fixers").
 //
 //   rationalize(mesh, runs, np) -> Topology_report
@@ -11,7 +11,7 @@
 // picks one or none. The elements a change makes (including an element
 // replaced by itself less a merged node) are not in the pass: they wait for
 // the next rationalizer or iteration. This is OOF2 2.3's rule
-// (reference/oof2-method.md section 3.12); OOF2 2.1 appended the replacing
+// (doc/method.md section 3.12); OOF2 2.1 appended the replacing
 // elements to the pass, which could loop forever, and 2.2 replaced that with
 // `iterations`.
 // - Remove Short Sides (quads; ratio, OOF2 5.0): with the sides sorted
@@ -183,7 +183,7 @@ public:
         const Face e = mesh_.face(h);
         if (std::find(c.remove.begin(), c.remove.end(), e) != c.remove.end()) continue;
         c.remove.push_back(e);
-        pieces.push_back(face_vertices(mesh_, e)); // the same element, reshaped
+        append_face_vertices(mesh_, e, pieces); // the same element, reshaped
       }
     }
     c.add = pieces;

@@ -1,6 +1,6 @@
 // phasemesh/refine.h -- Refine: split elements along marked segments, exactly
-// as OOF2 does (reference/oof2-method.md sections 3.1, 3.7, 3.8;
-// reference/oof2-refinement-rules.md; the paper's "Refine" and "Snap Refine").
+// as OOF2 does (doc/method.md sections 3.1, 3.7, 3.8;
+// doc/method.md section 3.7.1; the paper's "Refine" and "Snap Refine").
 //
 //   refine(mesh, runs, np) -> Refine_report
 //

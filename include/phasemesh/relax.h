@@ -1,7 +1,7 @@
 // phasemesh/relax.h -- Relax: move every node by the displacement of a
 // finite-element solve in which each element wants to shrink by its
 // inhomogeneity and to become equiaxed (OOF2's Relax in relaxation.py and the
-// SkeletonRelaxationRate property; reference/oof2-method.md section 3.14).
+// SkeletonRelaxationRate property; doc/method.md section 3.14).
 //
 //   relax(mesh, runs, np) -> Relax_report
 //

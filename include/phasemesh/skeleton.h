@@ -11,7 +11,7 @@
 // | f:homogeneity  | face   | double         | homogeneity H in [0, 1]                   |
 // | f:shape_energy | face   | double         | shape energy (NaN if illegal)             |
 //
-// Mobility follows OOF2 (reference/oof2-method.md section 1.2): it is decided
+// Mobility follows OOF2 (doc/method.md section 1.2): it is decided
 // from exact coordinates when a node is made, x is fixed iff x == 0 or x == W,
 // y is fixed iff y == 0 or y == H. So edge nodes slide along their side and
 // corners never move, and a fixed coordinate stays exactly equal to the side's

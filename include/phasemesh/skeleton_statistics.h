@@ -1,6 +1,6 @@
 // phasemesh/skeleton_statistics.h -- how good a skeleton is: per-element
 // measures and skeleton-wide statistics (OOF2's Skeleton info and
-// setHomogeneityIndex, reference/oof2-method.md sections 1.4-1.5).
+// setHomogeneityIndex, doc/method.md sections 1.4-1.5).
 //
 // measure_elements(mesh, runs, np) gives, for every element in mesh order,
 // its area (OOF2's formula, signed), whether it is illegal, its homogeneity

@@ -1,5 +1,5 @@
 // phasemesh/smooth.h -- Smooth: move each node to the average of its segment
-// neighbours when the energy drops (OOF2's Smooth, reference/oof2-method.md
+// neighbours when the energy drops (OOF2's Smooth, doc/method.md
 // section 3.4; the paper's Table I).
 //
 //   smooth(mesh, runs, np) -> Node_move_report

@@ -1,5 +1,5 @@
 // phasemesh/snap_anneal.h -- Snap Anneal: Anneal whose trial positions are
-// transition points (OOF2 2.1's SnapAnneal, reference/oof2-method.md section
+// transition points (OOF2 2.1's SnapAnneal, doc/method.md section
 // 3.6; removed from OOF2 2.3 as mostly redundant with Snap Nodes).
 //
 //   snap_anneal(mesh, runs, np) -> Node_move_report

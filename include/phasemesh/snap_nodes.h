@@ -1,6 +1,6 @@
 // phasemesh/snap_nodes.h -- Snap Nodes: move nodes onto the transition points
 // of their segments (OOF2 2.3's segment-based SnapNodes,
-// reference/oof2-method.md section 3.5; the paper's Table I).
+// doc/method.md section 3.5; the paper's Table I).
 //
 //   snap_nodes(mesh, runs, np) -> Node_move_report
 //

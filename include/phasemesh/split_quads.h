@@ -1,6 +1,6 @@
 // phasemesh/split_quads.h -- Split Quads: cut quadrilaterals into two
 // triangles where that follows the phases or lowers the energy (OOF2's
-// SplitQuads, reference/oof2-method.md section 3.9; the paper's Table I).
+// SplitQuads, doc/method.md section 3.9; the paper's Table I).
 //
 //   split_quads(mesh, runs, np) -> Topology_report
 //

@@ -1,5 +1,5 @@
 // phasemesh/swap_edges.h -- Swap Edges: re-cut pairs of adjacent elements
-// (OOF2's SwapEdges in edgeswap.py, reference/oof2-method.md section 3.11;
+// (OOF2's SwapEdges in edgeswap.py, doc/method.md section 3.11;
 // the paper's Table I).
 //
 //   swap_edges(mesh, runs, np) -> Topology_report

@@ -1,7 +1,7 @@
 // phasemesh/transition_points.h -- where a segment crosses from one pixel
 // category into another (OOF2 2.3's segmentPixels, getInitialCat,
-// getSegmentSections and segmentCats; reference/oof2-method.md section 1.6 and,
-// rule for rule, reference/oof2-refinement-rules.md section 10; the paper's
+// getSegmentSections and segmentCats; doc/method.md section 1.6 and,
+// doc/method.md section 1.6 (its steps numbered 10.3-10.7 below, as in OOF2's rule notes); the paper's
 // transition points).
 //
 // segment_sections(p, q, runs, minlength, gt) splits the directed segment

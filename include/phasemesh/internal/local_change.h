@@ -50,6 +50,15 @@ Polygon_of<typename Mesh::Vertex_index> face_vertices(const Mesh& mesh, typename
   return v;
 }
 
+/// Appends the vertices of f to `polygons` as a new polygon, built in place:
+/// moving a small_vector into a container makes g++ 12 at -O3 warn of a
+/// memcpy past its inline storage (-Wstringop-overread, wrongly).
+template <class Mesh, class Polygons>
+void append_face_vertices(const Mesh& mesh, typename Mesh::Face_index f, Polygons& polygons) {
+  auto& v = polygons.emplace_back();
+  for (auto x : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) v.push_back(x);
+}
+
 /// (from, to) node pairs to merge, in place up to two (Rationalize's most).
 template <class Mesh>
 using Merges = boost::container::small_vector<std::pair<typename Mesh::Vertex_index, typename Mesh::Vertex_index>, 2>;
@@ -117,7 +126,8 @@ Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_c
   boost::container::small_vector<typename Mover::Measure, 8> shapes;
   double lower = 0;
   for (const auto& polygon : c.add) {
-    Polygon_of<typename Mesh::Point> p;
+    // (built in place: see append_face_vertices)
+    Polygon_of<typename Mesh::Point>& p = corners.emplace_back();
     for (auto v : polygon) p.push_back(point_of(v));
     shapes.push_back(mover.measure_polygon_shape(p));
     if (shapes.back().illegal) {
@@ -126,7 +136,6 @@ Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_c
     } else {
       lower += mover.energy_lower_bound(shapes.back());
     }
-    corners.push_back(std::move(p));
   }
   const double mean_before = before / double(c.remove.size());
   if (beat && change.legal) {
@@ -169,7 +178,7 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
   std::map<Vertex, Node> nodes;
   std::vector<Polygon_of<Vertex>> saved;
   for (Face f : c.remove) {
-    saved.push_back(face_vertices(mesh, f));
+    append_face_vertices(mesh, f, saved);
     for (Vertex v : saved.back()) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v)};
   }
   for (const auto& polygon : c.add)

@@ -45,9 +45,14 @@ PHASEMESH_add_named_parameter(minscale_t, minscale, minscale)
 PHASEMESH_add_named_parameter(threshold_t, threshold, threshold)
 PHASEMESH_add_named_parameter(units_t, units, units)
 PHASEMESH_add_named_parameter(auto_steps_t, auto_steps, auto_steps)
+PHASEMESH_add_named_parameter(report_homogeneity_t, report_homogeneity, report_homogeneity)
 
 // The image mesh (phasemesh/mesh_image.h); units as above
 PHASEMESH_add_named_parameter(homogeneity_t, homogeneity, homogeneity)
 PHASEMESH_add_named_parameter(min_angle_t, min_angle, min_angle)
 PHASEMESH_add_named_parameter(max_size_t, max_size, max_size)
 PHASEMESH_add_named_parameter(quads_t, quads, quads)
+
+// The Mesh_2 baseline (phasemesh/mesh_2_baseline.h); max_size and units as above
+PHASEMESH_add_named_parameter(shape_bound_t, shape_bound, shape_bound)
+PHASEMESH_add_named_parameter(simplification_tolerance_t, simplification_tolerance, simplification_tolerance)
