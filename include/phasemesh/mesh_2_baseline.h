@@ -164,8 +164,8 @@ Mesh_2_baseline_report mesh_2_baseline_worker(Mesh& mesh, const Category_runs& r
     for (std::size_t k = 0; k < line.size(); ++k) {
       const typename Cdt::Vertex_handle v = cdt.insert(P(line[k].x() * ax, line[k].y() * ay), near);
       v->info().value = line[k].x() == std::floor(line[k].x()) && line[k].y() == std::floor(line[k].y());
-      near = v->face();
       if (k > 0 && previous != v) cdt.insert_constraint(previous, v);
+      near = v->face(); // (after the constraint, which may delete the faces it crosses)
       previous = v;
     }
   }

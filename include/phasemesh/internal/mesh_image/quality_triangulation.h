@@ -309,6 +309,9 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
       next->info().value = true;
       cdt.insert_constraint(previous, next);
       previous = next;
+      // A constraint may delete faces (those it crosses): the next hint is a
+      // face of a vertex, which always exists.
+      near = next->face();
     }
     pieces.emplace_back(pa, pb);
   }
