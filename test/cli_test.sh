@@ -191,6 +191,9 @@ if "$python" "$testdir/check_mesh_files.py" "$work/t.vtu" 49 triangle=72; then o
 out=$("$tool" grid "$data/K1_small.pgm" --threshold-grey 128 --nx 3 --ny 2 --triangles anarchic -o "$work/k.json")
 if [ $? -eq 0 ] && [[ $out == *'"elements":12'* ]]; then ok; else bad "threshold grid: $out"; fi
 
+out=$("$tool" grid "$data/small.ppm" --nx 8 --ny 8 --size 20 20 --periodic xy -o "$work/p.json")
+if "$python" -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['periodicity']=={'left_right':True,'top_bottom':True} and len(d['partners'])==20 and len(d['partner_groups'])==15, d.get('partners')" "$work/p.json"; then ok; else bad "periodic grid: $out"; fi
+
 if "$tool" --help | grep -q grid && "$tool" grid --help | grep -q -- --triangles; then ok; else bad "--help"; fi
 if "$tool" --version | grep -q '^[0-9]'; then ok; else bad "--version"; fi
 
@@ -228,6 +231,7 @@ refuse "zero elements" grid "$data/small.ppm" --nx 0 --ny 2 -o "$o"
 refuse "negative elements" grid "$data/small.ppm" --nx -3 --ny 2 -o "$o"
 refuse "non-numeric elements" grid "$data/small.ppm" --nx abc --ny 2 -o "$o"
 refuse "too many elements" grid "$data/small.ppm" --nx 100000 --ny 100000 -o "$o"
+refuse "unknown periodicity" grid "$data/small.ppm" --nx 2 --ny 2 --periodic z -o "$o"
 refuse "zero size" grid "$data/small.ppm" --nx 2 --ny 2 --size 0 5 -o "$o"
 refuse "negative size" grid "$data/small.ppm" --nx 2 --ny 2 --size -1 5 -o "$o"
 refuse "nan size" grid "$data/small.ppm" --nx 2 --ny 2 --size nan 5 -o "$o"

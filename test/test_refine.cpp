@@ -10,6 +10,7 @@
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/is_valid_skeleton.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/refine.h>
 
 #include <catch2/catch.hpp>
@@ -68,6 +69,77 @@ TEMPLATE_TEST_CASE("CHK3/CHK4: Refine reproduces OOF2's reference skeletons", "[
     CHECK(report.elements_after == c.triangles + c.quads);
     CHECK(element_keys(mesh) == element_keys(read_json(reference_skeleton(c.reference))));
   }
+}
+
+TEMPLATE_TEST_CASE("periodic Refine reproduces OOF2's periodic reference skeletons, partners and all",
+                   "[refine][periodic][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  // test/data/oof2-reference/periodic/README.md: modbase with both periodicities.
+  const std::vector<Reference_case> cases{
+      {"modbase", 20, 0.9, Refinement_divider::trisection, 0.0, "refine_1", 367, 76, 298},
+      {"modbase", 20, 0.9, Refinement_divider::bisection, 0.0, "refine_2", 196, 90, 127},
+      {"modbase", 20, 0.9, Refinement_divider::transition_points, 0.01, "snaprefine_1", 153, 82, 87},
+  };
+  auto path = [](const std::string& name) { return test_data("oof2-reference/periodic/" + name + ".json"); };
+  // (coordinates to 1e-9, as element_key compares them: OOF2 may round a
+  // third of a segment differently in the last bit)
+  using Pair = std::pair<std::pair<long long, long long>, std::pair<long long, long long>>;
+  auto key = [](double x, double y) { return std::make_pair(std::llround(x * 1e9), std::llround(y * 1e9)); };
+  auto file_pairs = [&](const nlohmann::json& file) {
+    std::vector<Pair> pairs;
+    for (const auto& p : file["partners"]) {
+      const auto& a = file["nodes"][p[0].get<std::size_t>()];
+      const auto& b = file["nodes"][p[1].get<std::size_t>()];
+      pairs.push_back(std::minmax(key(a[0].get<double>(), a[1].get<double>()), key(b[0].get<double>(), b[1].get<double>())));
+    }
+    std::sort(pairs.begin(), pairs.end());
+    return pairs;
+  };
+  for (const auto& c : cases) {
+    INFO(c.reference);
+    const phasemesh::Label_image image = small_label_image(c.size);
+    const Category_runs runs(image);
+    const phasemesh::Domain domain = phasemesh::domain_of(image);
+    Mesh mesh;
+    phasemesh::read_skeleton_json(path(c.input), mesh);
+    REQUIRE(phasemesh::periodicity(mesh) == phasemesh::Periodicity::xy);
+    phasemesh::refine(mesh, runs,
+                      params::refinement_targets(Refinement_targets::heterogeneous_elements(c.threshold))
+                          .divider(c.divider)
+                          .minlength(c.minlength)
+                          .alpha(0.5));
+    require_valid(mesh, domain); // the partners among the checks
+    CHECK(phasemesh::periodicity(mesh) == phasemesh::Periodicity::xy);
+    CHECK(mesh.number_of_vertices() == c.nodes);
+    CHECK(phasemesh::number_of_faces_of_degree(mesh, 3) == c.triangles);
+    CHECK(phasemesh::number_of_faces_of_degree(mesh, 4) == c.quads);
+    const nlohmann::json reference = read_json(path(c.reference));
+    CHECK(element_keys(mesh) == element_keys(reference));
+    std::vector<Pair> ours;
+    for (const auto& [a, b] : phasemesh::partner_pairs(mesh, domain))
+      ours.push_back(std::minmax(key(CGAL::to_double(mesh.point(a).x()), CGAL::to_double(mesh.point(a).y())),
+                                 key(CGAL::to_double(mesh.point(b).x()), CGAL::to_double(mesh.point(b).y()))));
+    std::sort(ours.begin(), ours.end());
+    CHECK(ours == file_pairs(reference));
+  }
+  // refine_3: the elements of modgroups' "elementgroup" (OOF2's CheckElementsInGroup), bisected.
+  const phasemesh::Label_image image = small_label_image(20);
+  const Category_runs runs(image);
+  const nlohmann::json modgroups = read_json(path("modgroups"));
+  Mesh mesh;
+  phasemesh::read_skeleton_json(path("modgroups"), mesh);
+  phasemesh::refine(mesh, runs,
+                    params::refinement_targets(Refinement_targets::selected_elements(
+                                                   modgroups["element_groups"]["elementgroup"].get<std::vector<std::size_t>>()))
+                        .divider(Refinement_divider::bisection)
+                        .minlength(0.0)
+                        .alpha(0.5));
+  require_valid(mesh, phasemesh::domain_of(image));
+  CHECK(mesh.number_of_vertices() == 412);
+  CHECK(phasemesh::number_of_faces_of_degree(mesh, 3) == 348);
+  CHECK(phasemesh::number_of_faces_of_degree(mesh, 4) == 199);
+  const nlohmann::json refine_3 = read_json(path("refine_3"));
+  CHECK(element_keys(mesh) == element_keys(refine_3));
 }
 
 TEMPLATE_TEST_CASE("the other refinements match OOF2's node and element counts", "[refine][oof2]",

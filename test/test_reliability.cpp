@@ -186,8 +186,10 @@ std::string run_sequence(unsigned int seed, std::size_t steps) {
                                   params::element_shape(triangles ? phasemesh::Element_shape::triangle
                                                                   : phasemesh::Element_shape::quadrilateral)
                                       .arrangement(arrangement)
-                                      .random_seed(seed));
-    log << "; grid " << nx << "x" << ny << (triangles ? " triangles " : " quads ") << int(arrangement);
+                                      .random_seed(seed)
+                                      .periodicity(phasemesh::Periodicity(seed % 4)));
+    log << "; grid " << nx << "x" << ny << (triangles ? " triangles " : " quads ") << int(arrangement)
+        << " periodic " << phasemesh::to_string(phasemesh::Periodicity(seed % 4));
   }
   for (std::size_t k = 0; k < steps; ++k) {
     std::string step;

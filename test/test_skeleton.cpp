@@ -11,6 +11,7 @@
 #include <phasemesh/io/vtu.h>
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/legality.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 
 #include <catch2/catch.hpp>
@@ -535,4 +536,200 @@ TEMPLATE_TEST_CASE("path writers are atomic", "[io][errors]", PHASEMESH_TEST_KER
                   phasemesh::Invalid_parameter);
   CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 2);
   std::filesystem::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------
+// Periodic skeletons (phasemesh/periodicity.h), against OOF2's periodic
+// reference data (test/data/oof2-reference/periodic, its README).
+
+namespace {
+
+std::string periodic_reference(const std::string& name) {
+  return test_data("oof2-reference/periodic/" + name + ".json");
+}
+
+const std::vector<std::string>& periodic_reference_names() {
+  static const std::vector<std::string> names{
+      "anneal",   "anneal_2",         "anneal_3",          "anneal_4",          "mergetriangles",
+      "modbase",  "modgroups",        "periodic_savetest", "rationalize",       "rationalizetest",
+      "rationalizetest2", "rationalizetest2Q", "rationalizetestQ", "refine_1", "refine_2",
+      "refine_3", "relax",            "smooth",            "snapnodes",         "snaprefine_1",
+      "swapedges"};
+  return names;
+}
+
+using Point_pair = std::pair<std::pair<double, double>, std::pair<double, double>>;
+
+/// A partner relation as coordinate pairs (each pair ordered), sorted.
+std::vector<Point_pair> coordinate_pairs(const std::vector<std::pair<double, double>>& nodes,
+                                         const std::vector<std::array<std::size_t, 2>>& pairs) {
+  std::vector<Point_pair> result;
+  for (const auto& [a, b] : pairs) result.push_back(std::minmax(nodes[a], nodes[b]));
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+std::vector<std::pair<double, double>> file_nodes(const nlohmann::json& file) {
+  std::vector<std::pair<double, double>> nodes;
+  for (const auto& n : file["nodes"]) nodes.push_back({n[0].get<double>(), n[1].get<double>()});
+  return nodes;
+}
+
+template <class Mesh>
+std::vector<Point_pair> coordinate_pairs(const Mesh& mesh, const Domain& domain) {
+  std::vector<std::pair<double, double>> nodes(mesh.number_of_vertices());
+  for (auto v : mesh.vertices())
+    nodes[std::size_t(v)] = {CGAL::to_double(mesh.point(v).x()), CGAL::to_double(mesh.point(v).y())};
+  std::vector<std::array<std::size_t, 2>> pairs;
+  for (const auto& [a, b] : phasemesh::partner_pairs(mesh, domain)) pairs.push_back({std::size_t(a), std::size_t(b)});
+  return coordinate_pairs(nodes, pairs);
+}
+
+template <class Mesh>
+std::size_t partnered_nodes(const Mesh& mesh, const Domain& domain) {
+  std::set<std::size_t> nodes;
+  for (const auto& [a, b] : phasemesh::partner_pairs(mesh, domain)) nodes.insert(std::size_t(a)), nodes.insert(std::size_t(b));
+  return nodes.size();
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("OOF2's periodic grid facts", "[grid][periodic][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using phasemesh::Periodicity;
+  const Domain domain = small_domain();
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, domain, 8, 8, params::periodicity(Periodicity::xy));
+  CHECK(phasemesh::periodicity(mesh) == Periodicity::xy);
+  CHECK(mesh.number_of_vertices() == 81);
+  CHECK(mesh.number_of_faces() == 64);
+  CHECK(partnered_nodes(mesh, domain) == 32);
+  const auto pairs = phasemesh::partner_pairs(mesh, domain);
+  CHECK(pairs.size() == 20); // 9 left-right, 9 top-bottom, 2 corner diagonals
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    const bool x_side = p.x() == 0 || p.x() == 20, y_side = p.y() == 0 || p.y() == 20;
+    CHECK(phasemesh::partners(mesh, domain, v).size() == (x_side && y_side ? 3u : x_side || y_side ? 1u : 0u));
+  }
+  require_valid(mesh, domain);
+  const Mesh copy = mesh; // copying keeps the periodicity
+  CHECK(phasemesh::periodicity(copy) == Periodicity::xy);
+
+  // OOF2's Skeleton.Simple: one quad per pixel, 22,500 elements, 22,801 nodes, 600 partnered.
+  Mesh simple;
+  phasemesh::make_grid_skeleton(simple, domain, 150, 150, params::periodicity(Periodicity::xy));
+  CHECK(simple.number_of_faces() == 22500);
+  CHECK(simple.number_of_vertices() == 22801);
+  CHECK(partnered_nodes(simple, domain) == 600);
+  require_valid(simple, domain);
+
+  // One periodicity: only that pair of sides, no diagonals.
+  Mesh x_only, y_only;
+  phasemesh::make_grid_skeleton(x_only, domain, 8, 8, params::periodicity(Periodicity::x).element_shape(Element_shape::triangle));
+  phasemesh::make_grid_skeleton(y_only, domain, 8, 8, params::periodicity(Periodicity::y));
+  CHECK(phasemesh::partner_pairs(x_only, domain).size() == 9);
+  CHECK(partnered_nodes(y_only, domain) == 18);
+  for (const auto& [a, b] : phasemesh::partner_pairs(x_only, domain)) CHECK(x_only.point(a).y() == x_only.point(b).y());
+  require_valid(x_only, domain);
+  CHECK_THROWS_AS(phasemesh::make_grid_skeleton(mesh, domain, 8, 8, params::periodicity(Periodicity(7))),
+                  phasemesh::Invalid_parameter);
+  CHECK(mesh.number_of_vertices() == 81);
+}
+
+TEMPLATE_TEST_CASE("the periodic 8x8 grid is OOF2's periodic modbase, partners and all",
+                   "[grid][periodic][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Domain domain = small_domain();
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, domain, 8, 8, params::periodicity(phasemesh::Periodicity::xy));
+  for (const std::string name : {"modbase", "periodic_savetest"}) {
+    INFO(name);
+    const nlohmann::json file = read_json(periodic_reference(name));
+    CHECK(face_lists(mesh) == file["elements"].get<std::vector<std::vector<std::size_t>>>());
+    CHECK(element_keys(mesh) == element_keys(file));
+    CHECK(coordinate_pairs(mesh, domain) ==
+          coordinate_pairs(file_nodes(file), file["partners"].get<std::vector<std::array<std::size_t, 2>>>()));
+    // ... and our file says what OOF2's says.
+    std::ostringstream out;
+    phasemesh::write_skeleton_json(out, mesh, domain);
+    const nlohmann::json written = nlohmann::json::parse(out.str());
+    CHECK(written["nodes"] == file["nodes"]);
+    CHECK(written["periodicity"] == file["periodicity"]);
+    CHECK(written["partners"] == file["partners"]);
+    CHECK(written["partner_groups"] == file["partner_groups"]);
+  }
+}
+
+TEMPLATE_TEST_CASE("every periodic OOF2 skeleton loads with its partners and writes them back",
+                   "[json][periodic][oof2]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const nlohmann::json summary = read_json(test_data("oof2-reference/periodic/summary.json"));
+  for (const auto& name : periodic_reference_names()) {
+    INFO(name);
+    Mesh mesh;
+    const auto info = phasemesh::read_skeleton_json(periodic_reference(name), mesh);
+    const nlohmann::json file = read_json(periodic_reference(name));
+    const auto& s = summary[name];
+    CHECK(mesh.number_of_vertices() == s["nodes"].get<std::size_t>());
+    CHECK(mesh.number_of_faces() == s["elements"].get<std::size_t>());
+    CHECK(phasemesh::partner_pairs(mesh, info.domain).size() == s["partner_pairs"].get<std::size_t>());
+    CHECK(partnered_nodes(mesh, info.domain) == s["partnered_nodes"].get<std::size_t>());
+    CHECK(phasemesh::periodicity(mesh) ==
+          phasemesh::Periodicity((file["periodicity"]["left_right"].get<bool>() ? 1 : 0) |
+                                 (file["periodicity"]["top_bottom"].get<bool>() ? 2 : 0)));
+    const phasemesh::Skeleton_check check = phasemesh::check_skeleton(mesh, info.domain);
+    INFO(check.problem);
+    CHECK(check.valid());
+    std::ostringstream out;
+    phasemesh::write_skeleton_json(out, mesh, info.domain);
+    const nlohmann::json written = nlohmann::json::parse(out.str());
+    CHECK(written["periodicity"] == file["periodicity"]);
+    CHECK(written["partners"] == file["partners"]);
+    CHECK(written["partner_groups"] == file["partner_groups"]);
+  }
+}
+
+TEMPLATE_TEST_CASE("broken periodic skeletons are found and refused", "[json][periodic][validity][errors]",
+                   PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  using Point = typename Mesh::Point;
+  const Domain domain = small_domain();
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, domain, 8, 8, params::periodicity(phasemesh::Periodicity::x));
+  // a right-side node off its partner's height
+  Mesh moved = mesh;
+  for (auto v : moved.vertices())
+    if (moved.point(v).x() == 20 && moved.point(v).y() == 10) moved.point(v) = Point(20, 11);
+  const phasemesh::Skeleton_check check = phasemesh::check_skeleton(moved, domain);
+  CHECK(check.problem.find("has no partner on the right side") != std::string::npos);
+  phasemesh::set_periodicity(moved, phasemesh::Periodicity::none); // not periodic: a fine skeleton
+  CHECK(phasemesh::is_valid_skeleton(moved, domain));
+
+  nlohmann::json file = read_json(periodic_reference("modbase"));
+  auto refused = [&](const nlohmann::json& broken, const std::string& part) {
+    Mesh target = mesh;
+    std::istringstream in(broken.dump());
+    try {
+      phasemesh::read_skeleton_json(in, target);
+      FAIL("no Format_error");
+    } catch (const phasemesh::Format_error& e) {
+      CHECK(std::string(e.what()).find(part) != std::string::npos);
+    }
+    CHECK(target.number_of_vertices() == mesh.number_of_vertices()); // untouched
+  };
+  nlohmann::json wrong_pair = file;
+  wrong_pair["partners"][0] = {1, 2};
+  refused(wrong_pair, "\"partners\" is not the relation");
+  nlohmann::json missing_group = file;
+  missing_group["partner_groups"].erase(missing_group["partner_groups"].begin());
+  refused(missing_group, "\"partner_groups\" is not the relation");
+  nlohmann::json not_periodic = file;
+  not_periodic.erase("periodicity");
+  refused(not_periodic, "\"partners\" is not the relation");
+  nlohmann::json bad_flag = file;
+  bad_flag["periodicity"]["top_bottom"] = 1;
+  refused(bad_flag, "needs a boolean \"top_bottom\"");
+  nlohmann::json unmatched = file;
+  unmatched["nodes"][18] = {0.0, 5.5}; // node 18, (0, 5), slides along the left side, off its partner
+  refused(unmatched, "has no partner on the right side");
 }

@@ -76,7 +76,7 @@ struct Grid_command {
   Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
   Picture_options picture;
   std::size_t nx = 0, ny = 0;
-  std::string triangles;
+  std::string triangles, periodic;
 
   void add_to(CLI::App& app) {
     auto* c = app.add_subcommand("grid", "a regular grid skeleton of quads or triangles");
@@ -86,6 +86,9 @@ struct Grid_command {
     c->add_option("--triangles", triangles,
                   "triangles instead of quads, cut by this arrangement: conservative, liberal, "
                   "moderate, middling or anarchic");
+    c->add_option("--periodic", periodic,
+                  "make the skeleton periodic: x (left-right), y (top-bottom) or xy (both); the "
+                  "nodes of opposite sides are partners (doc/periodicity.md)");
     outputs.add_to(*c);
     picture.add_to(*c);
     c->callback([this] { run(); });
@@ -109,6 +112,15 @@ struct Grid_command {
             "': use conservative, liberal, moderate, middling or anarchic");
       arrangement = found->second;
     }
+    static const std::map<std::string, phasemesh::Periodicity> periodicities{
+        {"x", phasemesh::Periodicity::x}, {"y", phasemesh::Periodicity::y}, {"xy", phasemesh::Periodicity::xy}};
+    phasemesh::Periodicity periodicity = phasemesh::Periodicity::none;
+    if (!periodic.empty()) {
+      const auto found = periodicities.find(periodic);
+      if (found == periodicities.end())
+        throw phasemesh::Invalid_parameter("unknown periodicity '" + periodic + "': use x, y or xy");
+      periodicity = found->second;
+    }
     const phasemesh::Label_image labels = image.read();
     const auto start = std::chrono::steady_clock::now();
     Mesh mesh;
@@ -117,7 +129,8 @@ struct Grid_command {
                                   np::element_shape(triangles.empty()
                                                         ? phasemesh::Element_shape::quadrilateral
                                                         : phasemesh::Element_shape::triangle)
-                                      .arrangement(arrangement));
+                                      .arrangement(arrangement)
+                                      .periodicity(periodicity));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto measures = measure(mesh, phasemesh::Category_runs(labels));

@@ -42,6 +42,7 @@ Fix_illegal_report fix_illegal_elements(Mesh& mesh, const Category_runs& runs,
   const auto seed = static_cast<unsigned int>(
       parameters::choose_parameter(parameters::get_parameter(np, CGAL::internal_np::random_seed), 0u));
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, Acceptance_criterion::unconditional(0.0));
+  mover.move_partners(true); // on a periodic skeleton, side nodes move with their partners
   internal::Random random(seed);
   auto illegal = [&] {
     std::vector<Face> faces;

@@ -19,7 +19,9 @@
 //   | middling     | the opposite parity of moderate       |                     |
 //   | anarchic     | random per cell, from random_seed     |                     |
 // - v:pinned false everywhere and v:mobility from the exact coordinates
-//   (phasemesh/skeleton.h).
+//   (phasemesh/skeleton.h);
+// - with a periodicity, the skeleton is periodic (phasemesh/periodicity.h):
+//   the grid's nodes on opposite sides already match.
 //
 // Named parameters:
 // - element_shape: Element_shape::quadrilateral (default, OOF2's QuadSkeleton)
@@ -28,6 +30,9 @@
 //   (OOF2's default);
 // - random_seed: unsigned int, seed of the anarchic arrangement, default 0;
 //   the same seed gives the same grid on every platform;
+// - periodicity: Periodicity::none (default), x (left-right), y
+//   (top-bottom) or xy (OOF2's left_right_periodicity and
+//   top_bottom_periodicity);
 // - geom_traits: a model of Kernel, default the kernel of the point type.
 //
 // Throws Invalid_parameter, leaving `mesh` untouched, if m or n is 0, if the
@@ -39,6 +44,7 @@
 #include <phasemesh/domain.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/named_function_parameters.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 
 #include <CGAL/Kernel_traits.h>
@@ -80,6 +86,8 @@ void make_grid_skeleton_worker(Mesh& mesh, const Domain& domain, std::size_t x_e
   const unsigned int seed =
       choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u);
   const Kernel gt = choose_parameter<Kernel>(get_parameter(np, CGAL::internal_np::geom_traits));
+  const Periodicity periodic =
+      choose_parameter(get_parameter(np, internal_np::periodicity), Periodicity::none);
 
   check_domain(domain);
   if (x_elements == 0 || y_elements == 0)
@@ -94,6 +102,8 @@ void make_grid_skeleton_worker(Mesh& mesh, const Domain& domain, std::size_t x_e
     throw Invalid_parameter("unknown element shape");
   if (shape == Element_shape::triangle && int(arrangement) > int(Arrangement::anarchic))
     throw Invalid_parameter("unknown triangle arrangement");
+  if (int(periodic) < 0 || int(periodic) > int(Periodicity::xy))
+    throw Invalid_parameter("unknown periodicity");
 
   const std::size_t m = x_elements, n = y_elements;
   Mesh grid;
@@ -139,6 +149,7 @@ void make_grid_skeleton_worker(Mesh& mesh, const Domain& domain, std::size_t x_e
   }
   pinned_map(grid);
   assign_boundary_mobility(grid, domain);
+  set_periodicity(grid, periodic);
   mesh = std::move(grid);
 }
 

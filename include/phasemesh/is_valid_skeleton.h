@@ -18,7 +18,10 @@
 //     (with legal elements, 1-6 together mean that the elements neither
 //     overlap nor leave a hole);
 //  7. if v:mobility exists, every node's mobility is the one its exact
-//     coordinates give (edge nodes slide on their side, corners are fixed).
+//     coordinates give (edge nodes slide on their side, corners are fixed);
+//  8. if the skeleton is periodic (phasemesh/periodicity.h), the nodes of
+//     each periodic pair of sides match one to one at the same coordinate
+//     along the side (check_partners), so their border segments pair up.
 // "Pinned nodes did not move" and "same seed, same mesh" compare two meshes
 // and are checked by the tests around each modifier call.
 //
@@ -32,6 +35,7 @@
 #include <phasemesh/legality.h>
 #include <phasemesh/internal/mesh_geometry.h>
 #include <phasemesh/named_function_parameters.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 
 #include <CGAL/Algebraic_structure_traits.h>
@@ -129,6 +133,8 @@ Skeleton_check check_skeleton(const Mesh& mesh, const Domain& domain,
       if (get(*mobility, v) != boundary_mobility(get(vpm, v), domain))
         return fail("node ", std::size_t(v), " has a mobility that does not match its position");
   }
+  if (periodicity(mesh) != Periodicity::none)
+    if (std::string problem = check_partners(mesh, domain); !problem.empty()) return fail(problem);
   return {};
 }
 

@@ -227,7 +227,7 @@ public:
           }
           // OOF2's order: every cut with the anchor moved, then every cut in
           // place (a flip, for a triangle across).
-          if (free_anchor)
+          if (free_anchor && mover_.can_move_to(anchor, m)) // (not onto a periodic side)
             for (const auto& cut : cuts) out.push_back(replacement(f, g, anchor, m, cut));
           for (const auto& cut : cuts) out.push_back(replacement(f, g, anchor, std::nullopt, cut));
         }

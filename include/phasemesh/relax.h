@@ -221,6 +221,7 @@ Relax_report relax(Mesh& mesh, const Category_runs& runs, const NamedParameters&
   int unknowns = 0;
   for (Vertex v : mesh.vertices()) {
     const Mobility m = get(mobility, v);
+    if (mover.on_periodic_side(v)) continue; // it stays (phasemesh/periodicity.h)
     if (can_move_x(m)) dof[2 * std::size_t(v)] = unknowns++;
     if (can_move_y(m)) dof[2 * std::size_t(v) + 1] = unknowns++;
   }

@@ -60,6 +60,7 @@ Node_move_report snap_nodes(Mesh& mesh, const Category_runs& runs,
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
   const internal::Node_mover_parameters p = internal::node_mover_parameters(np);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
+  mover.move_partners(true); // on a periodic skeleton, side nodes move with their partners
   using Mover = decltype(mover);
   internal::Random random(p.seed);
   auto visitor = internal::visitor_of(np);

@@ -31,6 +31,7 @@
 #include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/node_targets.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 
 #include <CGAL/boost/graph/iterator.h>
@@ -79,6 +80,7 @@ public:
       mobility_(mobility_map(mesh)) {
     criterion.check();
     check_mesh_fits_domain(mesh, runs.domain());
+    periodic_ = periodicity(mesh);
     cache_.resize(mesh.num_faces() + mesh.number_of_removed_faces());
   }
 
@@ -87,7 +89,85 @@ public:
   const GeomTraits& traits() const { return gt_; }
   const Acceptance_criterion& criterion() const { return criterion_; }
 
-  bool movable(Vertex v) const { return !get(pinned_, v) && get(mobility_, v) != Mobility::fixed; }
+  /// Not pinned and not a corner; on a periodic skeleton
+  /// (phasemesh/periodicity.h), a node of a periodic side only if the
+  /// partners move too (move_partners).
+  bool movable(Vertex v) const {
+    if (get(pinned_, v) || get(mobility_, v) == Mobility::fixed) return false;
+    if (!on_periodic_side(v)) return true;
+    if (!move_partners_) return false;
+    const Vertex u = std::size_t(v) < partner_.size() ? partner_[std::size_t(v)] : Vertex();
+    return u != Vertex() && !get(pinned_, u); // pinning a node pins its partner
+  }
+  bool on_periodic_side(Vertex v) const {
+    return periodic_ != Periodicity::none && internal::on_periodic_side(mesh_.point(v), runs_.domain(), periodic_);
+  }
+  /// Whether moving v to p would put a node on a periodic side that has no
+  /// partner there (a node off the sides may not move onto one).
+  bool lands_on_periodic_side(Vertex v, const Point& p) const {
+    return periodic_ != Periodicity::none && !on_periodic_side(v) &&
+           internal::on_periodic_side(p, runs_.domain(), periodic_);
+  }
+
+  /// From now on a node of a periodic side moves with its partner, by the
+  /// same displacement along the side (OOF2's periodic moves): evaluate()
+  /// measures the elements around both, commit() moves both. For the node
+  /// movers, which keep the topology; the partners are found once, here.
+  void move_partners(bool on) {
+    move_partners_ = on && periodic_ != Periodicity::none;
+    if (!move_partners_) return;
+    partner_.assign(mesh_.num_vertices() + mesh_.number_of_removed_vertices(), Vertex());
+    const Domain& d = runs_.domain();
+    auto match = [&](bool vertical) {
+      std::vector<std::pair<FT, Vertex>> low, high;
+      for (Vertex v : mesh_.vertices()) {
+        const Point& q = mesh_.point(v);
+        const FT across = vertical ? q.x() : q.y(), along = vertical ? q.y() : q.x();
+        if (get(mobility_, v) == Mobility::fixed) continue; // the corners do not move
+        if (across == FT(0)) low.emplace_back(along, v);
+        if (across == (vertical ? FT(d.width) : FT(d.height))) high.emplace_back(along, v);
+      }
+      auto by_position = [](const auto& a, const auto& b) { return a.first < b.first; };
+      std::sort(low.begin(), low.end(), by_position);
+      std::sort(high.begin(), high.end(), by_position);
+      for (std::size_t k = 0; k < std::min(low.size(), high.size()); ++k)
+        if (low[k].first == high[k].first) {
+          partner_[std::size_t(low[k].second)] = high[k].second;
+          partner_[std::size_t(high[k].second)] = low[k].second;
+        }
+    };
+    if (periodic_in_x(periodic_)) match(true);
+    if (periodic_in_y(periodic_)) match(false);
+  }
+
+  /// `moves` with each moved side node's partner moved alike (when
+  /// move_partners is on). A trial that moves a node and its partner to
+  /// places that are not each other's image (Snap Nodes on an element that
+  /// spans the domain) is not `consistent`; the partner then follows the
+  /// first of the two.
+  Moves with_partners(const Moves& moves, bool* consistent = nullptr) const {
+    if (consistent) *consistent = true;
+    if (!move_partners_) return moves;
+    Moves all = moves;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const auto [v, p] = all[k];
+      if (std::size_t(v) >= partner_.size()) continue;
+      const Vertex u = partner_[std::size_t(v)];
+      if (u == Vertex()) continue;
+      const Point& q = mesh_.point(u);
+      const bool vertical = mesh_.point(v).x() == FT(0) || mesh_.point(v).x() == FT(runs_.domain().width);
+      const Point image = vertical ? gt_.construct_point_2_object()(q.x(), p.y())
+                                   : gt_.construct_point_2_object()(p.x(), q.y());
+      const auto there = std::find_if(all.begin(), all.end(), [&](const auto& m) { return m.first == u; });
+      if (there == all.end()) {
+        all.emplace_back(u, image);
+      } else if (std::size_t(there - all.begin()) > k && !(there->second == image)) {
+        if (consistent) *consistent = false;
+        there->second = image;
+      }
+    }
+    return all;
+  }
 
   /// p with v's fixed coordinates kept (OOF2's moveTo), as a point
   /// without lazy history (phasemesh/internal/exact_number.h).
@@ -101,7 +181,8 @@ public:
   bool can_move_to(Vertex v, const Point& p) const {
     const Mobility m = get(mobility_, v);
     const Point& here = mesh_.point(v);
-    return (can_move_x(m) || p.x() == here.x()) && (can_move_y(m) || p.y() == here.y());
+    return (can_move_x(m) || p.x() == here.x()) && (can_move_y(m) || p.y() == here.y()) &&
+           !lands_on_periodic_side(v, p);
   }
 
   Faces faces_around(Vertex v) const {
@@ -127,8 +208,26 @@ public:
       x += e.x();
       y += e.y();
     }
-    const ET count(double(around.size()));
-    return clamp_exact(v, ET(x / count), ET(y / count));
+    std::size_t count = around.size();
+    // A node on a periodic side that moves with its partner has the
+    // partner's neighbours too, shifted across the domain (OOF2's
+    // PeriodicSkeletonNode.neighborNodes: those along the partner's side
+    // count again, as images of its own; only the coordinate along the side
+    // matters, the other is kept).
+    const Vertex u = move_partners_ && std::size_t(v) < partner_.size() ? partner_[std::size_t(v)] : Vertex();
+    if (u != Vertex()) {
+      const auto& ev = exact_point(mesh_.point(v));
+      const auto& eu = exact_point(mesh_.point(u));
+      const bool vertical = ev.x() != eu.x();
+      for (Vertex n : neighbours(u)) {
+        const auto& e = exact_point(mesh_.point(n));
+        x += vertical ? ET(e.x() - eu.x() + ev.x()) : ET(e.x());
+        y += vertical ? ET(e.y()) : ET(e.y() - eu.y() + ev.y());
+        ++count;
+      }
+    }
+    const ET total = ET(double(count));
+    return clamp_exact(v, ET(x / total), ET(y / total));
   }
 
   /// clamp(v, (x, y)) for the exact values x and y of the coordinates,
@@ -173,8 +272,12 @@ public:
     return n;
   }
 
-  /// Measures `moves` without keeping them.
-  Trial_change evaluate(const Moves& moves) {
+  /// Measures `moves` (with the partners', see move_partners) without
+  /// keeping them. A move that puts a node on a periodic side it was not on
+  /// is illegal.
+  Trial_change evaluate(const Moves& requested) {
+    bool consistent = true;
+    const Moves moves = with_partners(requested, &consistent);
     Faces faces;
     for (const auto& [v, p] : moves)
       for (Face f : faces_around(v))
@@ -222,6 +325,10 @@ public:
     }
     for (std::size_t k = 0; k < moves.size(); ++k) mesh_.point(moves[k].first) = old[k];
     change.delta_energy = faces.empty() ? 0.0 : (after - before) / double(faces.size());
+    if (periodic_ != Periodicity::none)
+      for (const auto& [v, p] : moves)
+        if (lands_on_periodic_side(v, p)) change.legal = false;
+    if (!consistent) change.legal = false;
     pending_moves_ = moves;
     return change;
   }
@@ -238,7 +345,8 @@ public:
 
   /// Applies `moves`; their measurements are reused if `moves` was the last
   /// change evaluated.
-  void commit(const Moves& moves) {
+  void commit(const Moves& requested) {
+    const Moves moves = with_partners(requested);
     const bool measured = moves == pending_moves_;
     for (const auto& [v, p] : moves) mesh_.point(v) = p;
     if (measured) {
@@ -479,6 +587,9 @@ private:
   Acceptance_criterion criterion_;
   typename Mesh::template Property_map<Vertex, bool> pinned_;
   typename Mesh::template Property_map<Vertex, Mobility> mobility_;
+  Periodicity periodic_ = Periodicity::none;
+  bool move_partners_ = false;
+  std::vector<Vertex> partner_; // by vertex index; null off the periodic sides (move_partners)
   std::vector<Measure> cache_;
   std::vector<std::pair<Face, Measure>> pending_;
   Moves pending_moves_;
@@ -643,6 +754,7 @@ Node_move_report run_node_mover(const char* name, Mesh& mesh, const Category_run
   const Kernel gt = parameters::choose_parameter<Kernel>(parameters::get_parameter(np, CGAL::internal_np::geom_traits));
   const Node_mover_parameters p = node_mover_parameters(np);
   Node_mover<Mesh, Kernel> mover(mesh, runs, gt, p.criterion);
+  mover.move_partners(true);
   if (stored_homogeneity_current) mover.adopt_stored_homogeneity();
   Random random(p.seed);
   auto trials = make_trials(mover, random, p);

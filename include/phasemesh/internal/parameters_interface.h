@@ -11,6 +11,7 @@
 // Grid construction (phasemesh/grid_skeleton.h)
 PHASEMESH_add_named_parameter(element_shape_t, element_shape, element_shape)
 PHASEMESH_add_named_parameter(arrangement_t, arrangement, arrangement)
+PHASEMESH_add_named_parameter(periodicity_t, periodicity, periodicity)
 
 // Property maps of the skeleton (phasemesh/skeleton.h)
 PHASEMESH_add_named_parameter(vertex_pinned_t, vertex_pinned, vertex_pinned_map)

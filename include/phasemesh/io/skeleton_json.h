@@ -6,7 +6,9 @@
 //     "elements": [[n0, n1, n2(, n3)], ...],  // counter-clockwise node ids
 //     "pinned": [ids],
 //     "point_boundaries": {"bottomleft": [id], ...},
-//     "edge_boundaries": {"bottom": [[a, b], ...], ...} }
+//     "edge_boundaries": {"bottom": [[a, b], ...], ...},
+//     "periodicity": {"left_right": bool, "top_bottom": bool},  // if periodic
+//     "partners": [[a, b], ...], "partner_groups": [[a, b], ...] }
 //
 // Reading (read_skeleton_json) replaces the content of the mesh and returns
 // the domain; node mobility follows from exact coordinates (x == 0 or W fixes
@@ -16,11 +18,17 @@
 // right to left, left downward): phasemesh derives them from the geometry, so
 // a file's boundaries must be exactly those; any other named boundary is
 // refused rather than dropped. An "origin" string is kept in the returned
-// information. Throws Format_error (the mesh untouched) for invalid JSON, a
+// information. "periodicity" makes the mesh periodic (phasemesh/periodicity.h);
+// its partners are the nodes at matching positions, so "partners" (OOF2's
+// relation, pairs a < b) and "partner_groups" (the same relation as sets of
+// mutual partners), when present, must say exactly what the positions say;
+// a file whose periodic sides do not match is refused. Throws Format_error (the mesh untouched) for invalid JSON, a
 // missing or mistyped key, a non-positive or non-finite size, a node outside
 // the domain, an element that is not 3 or 4 distinct valid node ids, elements
 // that do not form a valid polygon mesh, or boundaries that differ from the
-// geometry; File_error if the file cannot be read.
+// geometry, a malformed periodicity, or partners that differ from the
+// positions' (or a periodic file whose sides do not match); File_error if
+// the file cannot be read.
 //
 // By default (Skeleton_reading::checked) the mesh read must also be a
 // skeleton: check_skeleton with illegal_elements_allowed(true) holds (no
@@ -32,7 +40,8 @@
 //
 // Writing (write_skeleton_json) numbers the nodes and elements in the order of
 // the mesh, prints coordinates as the nearest doubles in shortest round-trip
-// form (exact for coordinates that are doubles), and derives the boundaries.
+// form (exact for coordinates that are doubles), and derives the boundaries
+// and, for a periodic mesh, the partners and their groups.
 // The path overload writes atomically (a temporary file renamed when
 // complete).
 #ifndef PHASEMESH_IO_SKELETON_JSON_H
@@ -43,6 +52,7 @@
 #include <phasemesh/internal/io/read_file.h>
 #include <phasemesh/internal/io/write_file.h>
 #include <phasemesh/is_valid_skeleton.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 #include <phasemesh/version.h>
 
@@ -145,6 +155,41 @@ inline std::size_t json_index(const nlohmann::json& value, std::size_t limit,
     throw Format_error("skeleton file: " + what + " is not a node index in [0, " +
                        std::to_string(limit) + ")");
   return std::size_t(value.get<long long>());
+}
+
+/// The groups of mutual partners of a partner relation given as sorted
+/// pairs (a < b): its connected components, each sorted, in the order of
+/// their smallest node.
+inline std::vector<std::vector<std::size_t>>
+partner_groups(const std::vector<std::array<std::size_t, 2>>& pairs) {
+  std::map<std::size_t, std::size_t> parent;
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& [a, b] : pairs) parent.emplace(a, a), parent.emplace(b, b);
+  for (const auto& [a, b] : pairs) {
+    const std::size_t ra = find(a), rb = find(b);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  std::map<std::size_t, std::vector<std::size_t>> groups;
+  for (const auto& entry : parent) groups[find(entry.first)].push_back(entry.first);
+  std::vector<std::vector<std::size_t>> result;
+  for (auto& [root, members] : groups) result.push_back(std::move(members));
+  return result;
+}
+
+/// The pairs of a relation given as groups of mutual partners.
+inline std::vector<std::array<std::size_t, 2>>
+pairs_of_groups(const std::vector<std::vector<std::size_t>>& groups) {
+  std::vector<std::array<std::size_t, 2>> pairs;
+  for (const auto& g : groups)
+    for (std::size_t i = 0; i < g.size(); ++i)
+      for (std::size_t k = i + 1; k < g.size(); ++k)
+        if (g[i] != g[k]) pairs.push_back({std::min(g[i], g[k]), std::max(g[i], g[k])});
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
 }
 
 } // namespace internal
@@ -268,6 +313,42 @@ Skeleton_file_info read_skeleton_json(std::istream& in, Mesh& mesh,
                            "\" is not the chain of border segments on that side");
     }
   }
+  if (j.contains("periodicity")) {
+    const auto& per = j["periodicity"];
+    auto flag = [&](const char* key) {
+      if (!per.is_object() || !per.contains(key) || !per[key].is_boolean())
+        throw Format_error(std::string("skeleton file: \"periodicity\" needs a boolean \"") + key + "\"");
+      return per[key].get<bool>();
+    };
+    const bool x = flag("left_right"), y = flag("top_bottom");
+    set_periodicity(result, Periodicity((x ? 1 : 0) | (y ? 2 : 0)));
+    if (const std::string problem = check_partners(result, info.domain); !problem.empty())
+      throw Format_error("skeleton file: " + problem);
+  }
+  {
+    std::vector<std::array<std::size_t, 2>> derived_pairs;
+    for (const auto& [a, b] : partner_pairs(result, info.domain))
+      derived_pairs.push_back({std::size_t(a), std::size_t(b)});
+    auto read_groups = [&](const char* key, std::size_t least) {
+      if (!j[key].is_array()) throw Format_error(std::string("skeleton file: \"") + key + "\" is not an array");
+      std::vector<std::vector<std::size_t>> groups;
+      for (const auto& g : j[key]) {
+        if (!g.is_array() || g.size() < least)
+          throw Format_error(std::string("skeleton file: \"") + key + "\" has an entry that is not a list of " +
+                             std::to_string(least) + " or more node indices");
+        std::vector<std::size_t> members;
+        for (const auto& id : g) members.push_back(internal::json_index(id, vertex.size(), key));
+        groups.push_back(std::move(members));
+      }
+      return internal::pairs_of_groups(groups);
+    };
+    if (j.contains("partners") && read_groups("partners", 2) != derived_pairs)
+      throw Format_error("skeleton file: \"partners\" is not the relation of the nodes at matching positions "
+                         "on the periodic sides");
+    if (j.contains("partner_groups") && read_groups("partner_groups", 1) != derived_pairs)
+      throw Format_error("skeleton file: \"partner_groups\" is not the relation of the nodes at matching "
+                         "positions on the periodic sides");
+  }
   if (reading == Skeleton_reading::checked) {
     const Skeleton_check check =
         check_skeleton(result, info.domain, parameters::illegal_elements_allowed(true));
@@ -348,7 +429,21 @@ void write_skeleton_json(std::ostream& out, const Mesh& mesh, const Domain& doma
     for (const auto& s : segments) list.push_back({s[0], s[1]});
     sides[name] = std::move(list);
   }
-  out << "],\"point_boundaries\":" << points.dump() << ",\"edge_boundaries\":" << sides.dump() << "}\n";
+  out << "],\"point_boundaries\":" << points.dump() << ",\"edge_boundaries\":" << sides.dump();
+  const Periodicity periodic = periodicity(mesh);
+  if (periodic != Periodicity::none) {
+    std::vector<std::array<std::size_t, 2>> pairs;
+    for (const auto& [a, c] : partner_pairs(mesh, domain)) {
+      const std::size_t x = index_of(a), y = index_of(c);
+      pairs.push_back({std::min(x, y), std::max(x, y)});
+    }
+    std::sort(pairs.begin(), pairs.end());
+    out << ",\"periodicity\":"
+        << nlohmann::ordered_json{{"left_right", periodic_in_x(periodic)}, {"top_bottom", periodic_in_y(periodic)}}.dump()
+        << ",\"partners\":" << nlohmann::json(pairs).dump()
+        << ",\"partner_groups\":" << nlohmann::json(internal::partner_groups(pairs)).dump();
+  }
+  out << "}\n";
 }
 
 /// Writes `mesh` over `domain` to a JSON file, atomically.

@@ -11,6 +11,7 @@
 #include <phasemesh/internal/exact_number.h>
 #include <phasemesh/internal/refine/rules.h>
 #include <phasemesh/legality.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 #include <phasemesh/transition_points.h>
 
@@ -175,8 +176,13 @@ public:
         if (attempt > elements_.size()) throw Invalid_skeleton("refinement failed: no legal subdivision");
         const auto& n = elements_[u.element];
         for (std::size_t k = 0; k < n.size(); ++k) {
-          const auto found = marks_.find(key_of(n[k], n[(k + 1) % n.size()]));
+          const std::size_t a = n[k], b = n[(k + 1) % n.size()];
+          const auto found = marks_.find(key_of(a, b));
           if (found != marks_.end()) found->second.fractions.clear();
+          if (const auto image = partner_edge(a, b)) {
+            const auto other = marks_.find(key_of(image->first, image->second));
+            if (other != marks_.end()) other->second.fractions.clear();
+          }
         }
         points_.resize(old_nodes);
         edge_nodes_.clear();
@@ -208,6 +214,7 @@ private:
                                std::to_string(nodes.size()) + " sides");
       elements_.push_back(nodes);
     }
+    load_partners();
     homogeneity_.assign(elements_.size(), std::nullopt);
     if (handover_ && handover_->threshold == targets_.threshold && handover_->measures.size() == elements_.size())
       homogeneity_ = handover_->measures;
@@ -215,6 +222,62 @@ private:
       if (e >= elements_.size())
         throw Invalid_parameter("selected element " + std::to_string(e) + " does not exist (the skeleton has " +
                                 std::to_string(elements_.size()) + ")");
+  }
+
+  // ---- periodicity: each node on a periodic side and its image ----------
+  static constexpr std::size_t none = std::size_t(-1);
+  void load_partners() {
+    periodic_ = periodicity(mesh_);
+    const Domain& d = runs_.domain();
+    auto match = [&](bool vertical, std::vector<std::size_t>& partner) {
+      partner.assign(points_.size(), none);
+      std::vector<std::pair<FT, std::size_t>> low, high;
+      const FT top = vertical ? FT(d.width) : FT(d.height);
+      for (std::size_t k = 0; k < points_.size(); ++k) {
+        const FT across = vertical ? points_[k].x() : points_[k].y(), along = vertical ? points_[k].y() : points_[k].x();
+        if (across == FT(0)) low.emplace_back(along, k);
+        if (across == top) high.emplace_back(along, k);
+      }
+      auto by_position = [](const auto& a, const auto& b) { return a.first < b.first; };
+      std::sort(low.begin(), low.end(), by_position);
+      std::sort(high.begin(), high.end(), by_position);
+      if (low.size() != high.size())
+        throw Invalid_skeleton("the periodic sides of the skeleton do not match (check_skeleton)");
+      for (std::size_t k = 0; k < low.size(); ++k) {
+        if (low[k].first != high[k].first)
+          throw Invalid_skeleton("the periodic sides of the skeleton do not match (check_skeleton)");
+        partner[low[k].second] = high[k].second;
+        partner[high[k].second] = low[k].second;
+      }
+    };
+    if (periodic_in_x(periodic_)) match(true, partner_x_);
+    if (periodic_in_y(periodic_)) match(false, partner_y_);
+  }
+
+  /// The image (partner a, partner b) of a segment on a periodic side, if it
+  /// is one.
+  std::optional<std::pair<std::size_t, std::size_t>> partner_edge(std::size_t a, std::size_t b) const {
+    if (periodic_ == Periodicity::none || a >= old_vertices_.size() || b >= old_vertices_.size())
+      return std::nullopt; // (new nodes are never the ends of a marked segment)
+    const Domain& d = runs_.domain();
+    if (periodic_in_x(periodic_) && points_[a].x() == points_[b].x() &&
+        (points_[a].x() == FT(0) || points_[a].x() == FT(d.width)) && partner_x_[a] != none && partner_x_[b] != none)
+      return std::make_pair(partner_x_[a], partner_x_[b]);
+    if (periodic_in_y(periodic_) && points_[a].y() == points_[b].y() &&
+        (points_[a].y() == FT(0) || points_[a].y() == FT(d.height)) && partner_y_[a] != none && partner_y_[b] != none)
+      return std::make_pair(partner_y_[a], partner_y_[b]);
+    return std::nullopt;
+  }
+
+  /// OOF2's periodic marking: the image of a marked side segment gets the
+  /// same fractions, in its own orientation (from the image of a).
+  void mark_partner(std::size_t a, std::size_t b) {
+    const auto image = partner_edge(a, b);
+    if (!image) return;
+    const Marks& m = marks_.at(key_of(a, b));
+    const std::vector<FT> from_a = m.from == a ? m.fractions : reversed(m.fractions);
+    const auto [pa, pb] = *image;
+    marks_[key_of(pa, pb)] = pa < pb ? Marks{pa, pb, from_a} : Marks{pb, pa, reversed(from_a)};
   }
 
   // An element's homogeneity, and whether it is below the targets' threshold
@@ -266,6 +329,7 @@ private:
         f = {FT(1) / FT(3), FT(2) / FT(3)};
       }
       marks_[key] = a < b ? Marks{a, b, f} : Marks{b, a, reversed(f)};
+      mark_partner(a, b);
       return;
     }
     // Transition points: fractions of the section ends along a -> b.
@@ -280,6 +344,7 @@ private:
     auto found = marks_.find(key);
     if (found == marks_.end()) {
       marks_[key] = a < b ? Marks{a, b, F} : Marks{b, a, reversed(F)};
+      mark_partner(a, b);
       return;
     }
     const std::vector<FT> G = found->second.from == a ? found->second.fractions : reversed(found->second.fractions);
@@ -301,6 +366,7 @@ private:
     merged.insert(merged.end(), F.begin() + long(i), F.end());
     merged.insert(merged.end(), G.begin() + long(j), G.end());
     found->second = Marks{a, b, merged}; // in the second element's direction
+    mark_partner(a, b);
   }
 
   // A transition point at an end of its segment, or at another one, would
@@ -417,6 +483,21 @@ private:
     const Key key = key_of(a, b);
     auto made = edge_nodes_.find(key);
     const auto found = marks_.find(key);
+    const auto image = partner_edge(a, b);
+    if (made == edge_nodes_.end() && image && edge_nodes_.count(key_of(image->first, image->second))) {
+      // The image of a side segment whose nodes exist: the same positions
+      // along the side, exactly, on this side (OOF2's getNewEdgeNodes).
+      const std::vector<std::size_t> theirs = edge_nodes(image->first, image->second); // from a's image
+      const bool vertical = points_[a].x() == points_[b].x();
+      std::vector<std::size_t> nodes;
+      for (const std::size_t q : theirs) {
+        const Point pq = points_[q];
+        points_.push_back(vertical ? gt_.construct_point_2_object()(points_[a].x(), pq.y())
+                                   : gt_.construct_point_2_object()(pq.x(), points_[a].y()));
+        nodes.push_back(points_.size() - 1);
+      }
+      made = edge_nodes_.emplace(key, std::make_pair(a, nodes)).first;
+    }
     if (made == edge_nodes_.end()) {
       std::vector<std::size_t> nodes;
       if (found != marks_.end()) {
@@ -667,6 +748,7 @@ private:
     for (const auto& [key, m] : marks_) report.segments_marked += m.fractions.empty() ? 0 : 1;
     report.elements_after = result.number_of_faces();
     report.nodes_after = result.number_of_vertices();
+    set_periodicity(result, periodic_);
     mesh_ = std::move(result);
   }
 
@@ -686,6 +768,8 @@ private:
   std::map<Key, Marks> marks_;
   std::set<Key> examined_; // heterogeneous segments already measured
   std::map<Key, std::pair<std::size_t, std::vector<std::size_t>>> edge_nodes_;
+  Periodicity periodic_ = Periodicity::none;
+  std::vector<std::size_t> partner_x_, partner_y_; // by index in points_; `none` off the periodic sides
 };
 
 } // namespace internal
