@@ -2,7 +2,8 @@
 """check_mesh_files.py FILE NODES [CELLTYPE=COUNT ...]
 
 Reads a mesh file with meshio (an independent reader) and checks its number of
-points and of cells of each type, e.g. `check_mesh_files.py m.vtu 81 quad=64`.
+points and of cells of each type, e.g. `check_mesh_files.py m.vtu 81 quad=64`
+(line cells, the boundaries of a .msh file, are counted only if named).
 """
 import sys
 
@@ -15,6 +16,8 @@ def main():
     mesh = meshio.read(path)
     counts = {}
     for block in mesh.cells:
+        if block.type == "line" and "line" not in expected:
+            continue  # a .msh file's boundary lines, unless asked for
         counts[block.type] = counts.get(block.type, 0) + len(block.data)
     problems = []
     if len(mesh.points) != nodes:

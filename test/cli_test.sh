@@ -126,9 +126,89 @@ def sizes(m):
     return {k: sum(len(b) for b in v) for k, v in m.cell_sets.items() if k.startswith("category_")}
 a, b = sizes(msh), sizes(inp)
 assert a == b and sum(a.values()) == 215 and len(a) == 8, (a, b)
-assert set(inp.point_sets) == {"bottom", "right", "top", "left"}, inp.point_sets.keys()
+sides = {"bottom", "right", "top", "left"}
+assert sides <= set(inp.point_sets) and all(k.startswith("interface_") for k in set(inp.point_sets) - sides), inp.point_sets.keys()
 PY
 then ok; else bad "gmsh / abaqus files: $out"; fi
+
+# FE boundaries (issue 21): periodic Auto on ellipses484; meshio reads the line
+# groups of the .msh; the sides add up to the domain's sides, the interfaces
+# to the lengths measured independently on the .vtu's elements and categories;
+# $Periodic ties each right/top node to its left/bottom partner; the .inp has
+# the same sets and one-node partner sets.
+out=$("$tool" auto "$data/ellipses484.png" --periodic xy -o "$work/pa.msh" -o "$work/pa.vtu" -o "$work/pa.inp" -o "$work/pa.json")
+if "$python" - "$work/pa.msh" "$work/pa.vtu" "$work/pa.inp" "$work/pa.json" <<'PY'
+import json, math, sys, meshio
+msh, vtu, inp = meshio.read(sys.argv[1]), meshio.read(sys.argv[2]), meshio.read(sys.argv[3])
+W, H = json.load(open(sys.argv[4]))["microstructure"]["size"]
+pts = msh.points
+def length(e):
+    return math.dist(pts[e[0]][:2], pts[e[1]][:2])
+tag_name = {int(v[0]): k for k, v in msh.field_data.items() if int(v[1]) == 1}
+lines = {}
+for block, tags in zip(msh.cells, msh.cell_data["gmsh:physical"]):
+    if block.type != "line":
+        continue
+    for e, t in zip(block.data, tags):
+        lines[tag_name[int(t)]] = lines.get(tag_name[int(t)], 0.0) + length(e)
+for side, expected in (("bottom", W), ("top", W), ("left", H), ("right", H)):
+    assert abs(lines[side] - expected) <= 1e-9 * expected, (side, lines[side], expected)
+# interfaces measured on the .vtu: edges shared by elements of two categories
+edges = {}
+for block, cats in zip(vtu.cells, vtu.cell_data["category"]):
+    for cell, c in zip(block.data, cats):
+        for k in range(len(cell)):
+            a, b = int(cell[k]), int(cell[(k + 1) % len(cell)])
+            edges.setdefault((min(a, b), max(a, b)), []).append(int(c))
+measured = {}
+for (a, b), cs in edges.items():
+    if len(cs) == 2 and cs[0] != cs[1] and min(cs) >= 0:
+        name = "interface_%d_%d" % (min(cs), max(cs))
+        measured[name] = measured.get(name, 0.0) + math.dist(vtu.points[a][:2], vtu.points[b][:2])
+assert measured and set(measured) == set(k for k in lines if k.startswith("interface_")), (sorted(measured), sorted(lines))
+for k, v in measured.items():
+    assert abs(lines[k] - v) <= 1e-9 * v, (k, lines[k], v)
+links = msh.gmsh_periodic
+assert len(links) == 2, links
+for dim, (slave, master), affine, pairs in links:
+    shift = (affine[3], affine[7])
+    assert shift in ((W, 0.0), (0.0, H)), shift
+    for s, m in pairs:
+        assert abs(pts[s][0] - pts[m][0] - shift[0]) < 1e-12 and abs(pts[s][1] - pts[m][1] - shift[1]) < 1e-12, (s, m)
+partners = json.load(open(sys.argv[4]))["partners"]
+assert sum(len(p) for _, _, _, p in links) == len(partners) - 2, (len(partners),)  # the two corner diagonals are not seam links
+assert set(inp.point_sets) >= set(lines), (sorted(inp.point_sets), sorted(lines))
+ties = [k for k in inp.point_sets if k.startswith("partner_")]
+groups = json.load(open(sys.argv[4]))["partner_groups"]
+assert len(ties) == 2 * sum(len(g) - 1 for g in groups), (len(ties), groups)
+for k in range(1, len(ties) // 2 + 1):
+    s, m = inp.point_sets["partner_%d_slave" % k], inp.point_sets["partner_%d_master" % k]
+    assert len(s) == 1 and len(m) == 1
+    d = inp.points[s[0]] - inp.points[m[0]]
+    assert min(abs(d[0]), abs(abs(d[0]) - W)) < 1e-9 and min(abs(d[1]), abs(abs(d[1]) - H)) < 1e-9, d
+# every element face of the side surfaces (Abaqus S_k: nodes k and k + 1) lies on its side
+elements, faces, mode = {}, {}, ""
+for l in open(sys.argv[3]).read().splitlines():
+    if l.startswith("*"):
+        mode = l
+        if l.startswith("*Surface"):
+            faces[l.split("name=")[1]] = []
+    elif mode.startswith("*Element"):
+        a = [int(x) for x in l.split(",")]
+        elements[a[0]] = a[1:]
+    elif mode.startswith("*Surface"):
+        e, f = l.split(",")
+        faces[mode.split("name=")[1]].append((int(e), int(f.strip()[1:])))
+ids = {int(k): i for i, k in enumerate(sorted(int(x) for x in range(1, len(inp.points) + 1)))}
+on = {"left": lambda p: p[0] == 0, "right": lambda p: p[0] == W, "bottom": lambda p: p[1] == 0, "top": lambda p: p[1] == H}
+for side, test in on.items():
+    for e, f in faces[side]:
+        n = elements[e]
+        assert test(inp.points[ids[n[f - 1]]]) and test(inp.points[ids[n[f % len(n)]]]), (side, e, f)
+assert sum(len(faces[k]) for k in on) == sum(1 for b in msh.cells if b.type == "line" for _ in b.data) - sum(
+    1 for b, t in zip(msh.cells, msh.cell_data["gmsh:physical"]) if b.type == "line" for x in t if tag_name[int(x)].startswith("interface_"))
+PY
+then ok; else bad "FE boundaries and periodic links: $out"; fi
 
 # auto: OOF2's CHK6, every format read back by meshio (elements per category), step pictures
 out=$("$tool" auto "$data/small.ppm" --size 20 20 --units pixel --maxscale 150 --minscale 10 --threshold 0.9 \
@@ -144,7 +224,8 @@ for ext in ("msh", "inp", "vtu"):
     assert len(m.points) == s["nodes"], (ext, len(m.points))
     counts = {}
     for b in m.cells:
-        counts[b.type] = counts.get(b.type, 0) + len(b.data)
+        if b.type != "line":  # the .msh's boundary lines
+            counts[b.type] = counts.get(b.type, 0) + len(b.data)
     assert counts == cells, (ext, counts, cells)
     if ext == "vtu":
         per = {}

@@ -21,7 +21,8 @@ for name, s in zip(("ellipses484_mesh", "ellipses484", "small"), summaries):
         m = meshio.read("%s/%s.%s" % (work, name, ext))
         counts = {}
         for b in m.cells:
-            counts[b.type] = counts.get(b.type, 0) + len(b.data)
+            if b.type != "line":  # the .msh's boundary lines
+                counts[b.type] = counts.get(b.type, 0) + len(b.data)
         assert len(m.points) == s["nodes"] and counts == {"triangle": s["triangles"], "quad": s["quads"]}, (name, ext)
 assert abs(summaries[2]["elements"] - 329) <= 0.15 * 329, summaries[2]
 PY

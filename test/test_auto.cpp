@@ -384,3 +384,23 @@ TEST_CASE("the PNG picture decodes to the image's colours with the mesh drawn ov
   options.width_px = 0;
   CHECK_THROWS_AS(phasemesh::write_png(unused, mesh, image, options), phasemesh::Invalid_parameter);
 }
+
+TEST_CASE("periodic Auto keeps its partners and the homogeneity of the plain run", "[auto][periodic]") {
+  // Issue 21: Auto with periodicity xy on ellipses484 and K1_2phase, the
+  // index within 0.002 of the run that is not periodic.
+  using Mesh = phasemesh::Skeleton<Epick>;
+  for (const std::string name : {"ellipses484.png", "K1_2phase.pgm"}) {
+    INFO(name);
+    const phasemesh::Category_runs runs(phasemesh::read_label_image(bundled(name)));
+    Mesh plain, periodic;
+    const auto a = phasemesh::auto_skeleton(plain, runs);
+    const auto b = phasemesh::auto_skeleton(periodic, runs, params::periodicity(phasemesh::Periodicity::xy));
+    const phasemesh::Skeleton_check check = phasemesh::check_skeleton(periodic, runs.domain());
+    INFO(check.problem);
+    REQUIRE(check.valid()); // the partners matched
+    CHECK(phasemesh::periodicity(periodic) == phasemesh::Periodicity::xy);
+    CHECK(phasemesh::partner_pairs(periodic, runs.domain()).size() >= 6);
+    INFO("index: plain " << a.homogeneity_index << ", periodic " << b.homogeneity_index);
+    CHECK(std::abs(a.homogeneity_index - b.homogeneity_index) <= 0.002);
+  }
+}

@@ -594,3 +594,26 @@ TEST_CASE("periodic random modifiers match OOF2's periodic realisations over 16 
     CHECK(median <= c.bound * theirs);
   }
 }
+
+TEMPLATE_TEST_CASE("pinning a node of a periodic side pins its partners", "[periodic][pin]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const Category_runs runs = small_runs(20);
+  Mesh mesh;
+  phasemesh::make_grid_skeleton(mesh, runs.domain(), 8, 8, params::periodicity(phasemesh::Periodicity::xy));
+  // node 9 is (0, 2.5), its partner node 17 (20, 2.5); node 0 a corner, with three partners
+  CHECK(phasemesh::pin_nodes(mesh, {9}) == 2);
+  auto pinned = phasemesh::pinned_map(mesh);
+  CHECK(get(pinned, typename Mesh::Vertex_index(17)));
+  CHECK(phasemesh::pin_nodes(mesh, {0}) == 4);
+  CHECK(phasemesh::unpin_nodes(mesh, {17}) == 2);
+  CHECK_FALSE(get(pinned, typename Mesh::Vertex_index(9)));
+  // a side node whose partner's elements are of another category is on an
+  // internal boundary
+  phasemesh::unpin_all_nodes(mesh);
+  const std::size_t periodic_pins = phasemesh::pin_internal_boundary_nodes(mesh, runs);
+  Mesh plain;
+  phasemesh::make_grid_skeleton(plain, runs.domain(), 8, 8);
+  const std::size_t plain_pins = phasemesh::pin_internal_boundary_nodes(plain, runs);
+  CHECK(periodic_pins >= plain_pins);
+  for (const auto& [a, b] : phasemesh::partner_pairs(mesh, runs.domain())) CHECK(get(pinned, a) == get(pinned, b));
+}

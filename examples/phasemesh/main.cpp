@@ -71,6 +71,18 @@ phasemesh::Units units_of(const std::string& units) {
   throw phasemesh::Invalid_parameter("unknown --units '" + units + "': use pixel, physical or fractional");
 }
 
+/// --periodic: "" (none), x, y or xy.
+phasemesh::Periodicity periodicity_of(const std::string& periodic) {
+  if (periodic.empty()) return phasemesh::Periodicity::none;
+  if (periodic == "x") return phasemesh::Periodicity::x;
+  if (periodic == "y") return phasemesh::Periodicity::y;
+  if (periodic == "xy") return phasemesh::Periodicity::xy;
+  throw phasemesh::Invalid_parameter("unknown periodicity '" + periodic + "': use x, y or xy");
+}
+
+const char* const periodic_help = "make the skeleton periodic: x (left-right), y (top-bottom) or xy (both); the "
+                                  "nodes of opposite sides are partners (doc/periodicity.md)";
+
 struct Grid_command {
   Image_options image;
   Outputs outputs{{"json", "vtu", "svg", "png", "msh", "inp"}};
@@ -86,9 +98,7 @@ struct Grid_command {
     c->add_option("--triangles", triangles,
                   "triangles instead of quads, cut by this arrangement: conservative, liberal, "
                   "moderate, middling or anarchic");
-    c->add_option("--periodic", periodic,
-                  "make the skeleton periodic: x (left-right), y (top-bottom) or xy (both); the "
-                  "nodes of opposite sides are partners (doc/periodicity.md)");
+    c->add_option("--periodic", periodic, periodic_help);
     outputs.add_to(*c);
     picture.add_to(*c);
     c->callback([this] { run(); });
@@ -112,15 +122,7 @@ struct Grid_command {
             "': use conservative, liberal, moderate, middling or anarchic");
       arrangement = found->second;
     }
-    static const std::map<std::string, phasemesh::Periodicity> periodicities{
-        {"x", phasemesh::Periodicity::x}, {"y", phasemesh::Periodicity::y}, {"xy", phasemesh::Periodicity::xy}};
-    phasemesh::Periodicity periodicity = phasemesh::Periodicity::none;
-    if (!periodic.empty()) {
-      const auto found = periodicities.find(periodic);
-      if (found == periodicities.end())
-        throw phasemesh::Invalid_parameter("unknown periodicity '" + periodic + "': use x, y or xy");
-      periodicity = found->second;
-    }
+    const phasemesh::Periodicity periodicity = periodicity_of(periodic);
     const phasemesh::Label_image labels = image.read();
     const auto start = std::chrono::steady_clock::now();
     Mesh mesh;
@@ -183,7 +185,7 @@ struct Auto_command {
   std::string units = "pixel";
   unsigned int seed = 0;
   std::string progress = "auto";
-  std::string step_pictures;
+  std::string step_pictures, periodic;
 
   void add_to(CLI::App& app) {
     auto* c = app.add_subcommand("auto", "the automatic skeleton: grid at maxscale, refinement of heterogeneous "
@@ -198,6 +200,7 @@ struct Auto_command {
     c->add_option("--step-pictures", step_pictures,
                   "also write a PNG of the skeleton after each step into this existing folder "
                   "(01-grid.png, 02-refine.png, ...)");
+    c->add_option("--periodic", periodic, periodic_help);
     outputs.add_to(*c);
     picture.add_to(*c);
     c->callback([this] { run(); });
@@ -209,6 +212,7 @@ struct Auto_command {
     if (!step_pictures.empty() && !std::filesystem::is_directory(step_pictures))
       throw phasemesh::Invalid_parameter("--step-pictures " + step_pictures + " is not an existing folder");
     const phasemesh::Units u = units_of(units);
+    const phasemesh::Periodicity periodicity = periodicity_of(periodic);
     const bool show = shows_progress(progress);
     const phasemesh::Label_image labels = image.read();
     const phasemesh::Domain domain = phasemesh::domain_of(labels);
@@ -217,7 +221,8 @@ struct Auto_command {
     const double min_scale = minscale ? *minscale : std::min(max_scale, defaults.second);
     const phasemesh::Category_runs runs(labels);
     namespace np = phasemesh::parameters;
-    const auto parameters = np::maxscale(max_scale).minscale(min_scale).threshold(threshold).units(u).random_seed(seed);
+    const auto parameters =
+        np::maxscale(max_scale).minscale(min_scale).threshold(threshold).units(u).random_seed(seed).periodicity(periodicity);
     Mesh mesh;
     Progress_visitor visitor;
     visitor.show = show;

@@ -47,6 +47,8 @@
 //   (the domain is 1 x 1);
 // - auto_steps: Auto_steps, the parameters of every step (default: OOF2's);
 // - random_seed: unsigned int, default 0, passed to rationalize and smooth;
+// - periodicity: Periodicity::none (default), x, y or xy: the grid is
+//   periodic and every step keeps it so (phasemesh/periodicity.h);
 // - visitor: a model of Auto_skeleton_visitor (default: none); it gets
 //   step(Auto_step, mesh) after each step, with the number of elements, the
 //   homogeneity index, the step's time and the skeleton so far, and each
@@ -270,7 +272,8 @@ Auto_skeleton_report auto_skeleton_worker(Mesh& mesh, const Category_runs& runs,
   };
   auto modifier_visitor = std::ref(internal::unwrap_visitor(visitor));
 
-  make_grid_skeleton(work, domain, grid.x_elements, grid.y_elements, pnp::geom_traits(gt));
+  const Periodicity periodic = choose_parameter(get_parameter(np, internal_np::periodicity), Periodicity::none);
+  make_grid_skeleton(work, domain, grid.x_elements, grid.y_elements, pnp::geom_traits(gt).periodicity(periodic));
   finish("grid");
   bool measures_stored = false; // f:homogeneity and f:category true for every element
 

@@ -197,6 +197,25 @@ partner_pairs(const Mesh& mesh, const Domain& domain) {
   return pairs;
 }
 
+namespace internal {
+
+/// The domain a skeleton spans (its nodes' largest coordinates), for the
+/// operations that know the mesh only (pinning); only its width and height
+/// are set.
+template <class Mesh>
+Domain spanned_domain(const Mesh& mesh) {
+  Domain d;
+  d.width = 0;
+  d.height = 0;
+  for (auto v : mesh.vertices()) {
+    d.width = std::max(d.width, CGAL::to_double(mesh.point(v).x()));
+    d.height = std::max(d.height, CGAL::to_double(mesh.point(v).y()));
+  }
+  return d;
+}
+
+} // namespace internal
+
 /// The partners of `v` in a valid periodic skeleton (see partner_pairs):
 /// none for a node off the periodic sides, one for a side node, three for a
 /// corner of a doubly periodic skeleton.

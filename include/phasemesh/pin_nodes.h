@@ -5,14 +5,19 @@
 // order); unpin_all_nodes clears it; pin_internal_boundary_nodes pins every
 // node whose elements do not all have the same dominant category (OOF2's Pin
 // Internal Boundary Nodes; illegal elements count as category -1). Each
-// returns the number of nodes whose flag it changed. Throws
-// Invalid_parameter, changing nothing, for an index that is not a node.
+// returns the number of nodes whose flag it changed. On a periodic skeleton
+// (phasemesh/periodicity.h) a node and its partners are pinned and unpinned
+// together, as in OOF2, and a side node is on an internal boundary if the
+// elements around it and around its partners do not all have one category.
+// Throws Invalid_parameter, changing nothing, for an index that is not a
+// node.
 #ifndef PHASEMESH_PIN_NODES_H
 #define PHASEMESH_PIN_NODES_H
 
 #include <phasemesh/category_runs.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/homogeneity.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 
 #include <CGAL/boost/graph/iterator.h>
@@ -34,10 +39,20 @@ std::size_t set_pinned(Mesh& mesh, const std::vector<std::size_t>& nodes, bool v
       throw Invalid_parameter("node " + std::to_string(k) + " does not exist (the skeleton has " +
                               std::to_string(vertex.size()) + " nodes)");
   auto pinned = pinned_map(mesh);
+  std::vector<typename Mesh::Vertex_index> chosen;
+  for (std::size_t k : nodes) chosen.push_back(vertex[k]);
+  if (periodicity(mesh) != Periodicity::none) {
+    std::vector<bool> in(mesh.num_vertices() + mesh.number_of_removed_vertices(), false);
+    for (auto v : chosen) in[std::size_t(v)] = true;
+    for (const auto& [a, b] : partner_pairs(mesh, spanned_domain(mesh))) {
+      if (in[std::size_t(a)] && !in[std::size_t(b)]) chosen.push_back(b);
+      if (in[std::size_t(b)] && !in[std::size_t(a)]) chosen.push_back(a);
+    }
+  }
   std::size_t changed = 0;
-  for (std::size_t k : nodes)
-    if (get(pinned, vertex[k]) != value) {
-      put(pinned, vertex[k], value);
+  for (auto v : chosen)
+    if (get(pinned, v) != value) {
+      put(pinned, v, value);
       ++changed;
     }
   return changed;
@@ -74,21 +89,33 @@ namespace internal {
 template <class Mesh>
 std::size_t pin_between_categories(Mesh& mesh, const std::vector<int>& category) {
   auto pinned = pinned_map(mesh);
-  std::size_t changed = 0;
+  const std::size_t slots = mesh.num_vertices() + mesh.number_of_removed_vertices();
+  std::vector<int> first(slots, -2);
+  std::vector<bool> boundary(slots, false);
   for (auto v : mesh.vertices()) {
-    int first = -2;
-    bool boundary = false;
     for (auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) {
       if (mesh.is_border(h)) continue;
       const int c = category[std::size_t(mesh.face(h))];
-      if (first == -2) first = c;
-      else if (c != first) boundary = true;
+      if (first[std::size_t(v)] == -2) first[std::size_t(v)] = c;
+      else if (c != first[std::size_t(v)]) boundary[std::size_t(v)] = true;
     }
-    if (boundary && !get(pinned, v)) {
+  }
+  if (periodicity(mesh) != Periodicity::none) {
+    // a node and its partners share their elements (a corner's relation is a
+    // clique, so one pass over the pairs suffices)
+    const auto pairs = partner_pairs(mesh, spanned_domain(mesh));
+    std::vector<bool> joined = boundary;
+    for (const auto& [a, b] : pairs)
+      if (first[std::size_t(a)] != first[std::size_t(b)] || boundary[std::size_t(a)] || boundary[std::size_t(b)])
+        joined[std::size_t(a)] = joined[std::size_t(b)] = true;
+    boundary = joined;
+  }
+  std::size_t changed = 0;
+  for (auto v : mesh.vertices())
+    if (boundary[std::size_t(v)] && !get(pinned, v)) {
       put(pinned, v, true);
       ++changed;
     }
-  }
   return changed;
 }
 
