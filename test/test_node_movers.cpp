@@ -549,12 +549,7 @@ TEST_CASE("periodic random modifiers match OOF2's periodic realisations over 16 
       phasemesh::anneal(m, runs, criterion(0.6, s).delta(1.0).iteration_control(Iteration_control::fixed(5)).node_targets(targets));
     };
   };
-  phasemesh::Rationalizers rationalizers;
-  rationalizers.ratio = 5.0;
-  rationalizers.wide_angle_deg = 150;
-  rationalizers.acute_angle_deg = 30;
-  rationalizers.obtuse_angle_deg = 130;
-  rationalizers.iterations = 3;
+  const phasemesh::Rationalizers rationalizers = oof2_test_rationalizers();
   struct Case {
     const char* name;
     const char* start;
@@ -616,4 +611,43 @@ TEMPLATE_TEST_CASE("pinning a node of a periodic side pins its partners", "[peri
   const std::size_t plain_pins = phasemesh::pin_internal_boundary_nodes(plain, runs);
   CHECK(periodic_pins >= plain_pins);
   for (const auto& [a, b] : phasemesh::partner_pairs(mesh, runs.domain())) CHECK(get(pinned, a) == get(pinned, b));
+}
+
+TEMPLATE_TEST_CASE("OOF2's periodic rationalize sanity tests keep their skeletons whole", "[periodic][rationalize][oof2]",
+                   PHASEMESH_TEST_KERNELS) {
+  // test/data/oof2-reference/periodic/README.md, OOF_Skeleton_MoreExtra: 1x1
+  // physical, 10x10 px, one category; a bad triangle whose side lies on a
+  // periodic side (or whose opposite side does). OOF2 asserts only that the
+  // skeleton stays sane.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  phasemesh::Image_read_options labels;
+  labels.labels = true;
+  phasemesh::Label_image image =
+      phasemesh::read_label_image(test_data("oof2-reference/periodic/uniform_10x10_categories.pgm"), labels);
+  image.set_physical_size(1, 1);
+  const Category_runs runs(image);
+  struct Case {
+    const char* name;
+    double acute, obtuse;
+    std::size_t iterations;
+  };
+  for (const Case& c : {Case{"rationalizetest", 0, 160, 1}, Case{"rationalizetestQ", 0, 160, 1},
+                        Case{"rationalizetest2", 5, 180, 1}, Case{"rationalizetest2Q", 5, 180, 1}}) {
+    INFO(c.name);
+    Mesh mesh;
+    phasemesh::read_skeleton_json(test_data(std::string("oof2-reference/periodic/") + c.name + ".json"), mesh);
+    REQUIRE(phasemesh::periodicity(mesh) != phasemesh::Periodicity::none);
+    const auto pairs = phasemesh::partner_pairs(mesh, runs.domain()).size();
+    phasemesh::Rationalizers r;
+    r.remove_short_sides = false;
+    r.split_wide_quads = false;
+    r.acute_angle_deg = c.acute;
+    r.obtuse_angle_deg = c.obtuse;
+    r.iterations = c.iterations;
+    phasemesh::rationalize(mesh, runs, params::acceptance_criterion(Acceptance_criterion::average_energy(0.3)).rationalizers(r));
+    const phasemesh::Skeleton_check check = phasemesh::check_skeleton(mesh, runs.domain());
+    INFO(check.problem);
+    CHECK(check.valid()); // no stranded node, partners matched
+    CHECK(phasemesh::partner_pairs(mesh, runs.domain()).size() == pairs);
+  }
 }

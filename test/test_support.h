@@ -8,6 +8,7 @@
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/internal/property_maps.h>
 #include <phasemesh/label_image.h>
+#include <phasemesh/rationalize.h>
 #include <phasemesh/skeleton.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -112,6 +113,18 @@ inline const std::vector<std::string>& reference_names() {
   return names;
 }
 
+
+/// The rationalizers of OOF2's rationalize tests: Remove Short Sides (5.0),
+/// Split Wide Quads (150), Remove Bad Triangles (30, 130), three iterations.
+inline phasemesh::Rationalizers oof2_test_rationalizers() {
+  phasemesh::Rationalizers r;
+  r.ratio = 5.0;
+  r.wide_angle_deg = 150;
+  r.acute_angle_deg = 30;
+  r.obtuse_angle_deg = 130;
+  r.iterations = 3;
+  return r;
+}
 
 using Rng = std::mt19937;
 

@@ -101,12 +101,7 @@ TEMPLATE_TEST_CASE("merge triangles and swap edges on modsecond match or beat OO
 TEMPLATE_TEST_CASE("rationalize on modsecond reproduces OOF2's", "[rationalize][oof2]", PHASEMESH_TEST_KERNELS) {
   using Mesh = phasemesh::Skeleton<TestType>;
   const phasemesh::Category_runs runs = small_runs(20);
-  phasemesh::Rationalizers r;
-  r.ratio = 5.0;
-  r.wide_angle_deg = 150;
-  r.acute_angle_deg = 30;
-  r.obtuse_angle_deg = 130;
-  r.iterations = 3;
+  const phasemesh::Rationalizers r = oof2_test_rationalizers();
   Mesh oof2;
   phasemesh::read_skeleton_json(reference_skeleton("rationalize"), oof2);
   const double theirs = mean_energy(oof2, runs, 0.3);
