@@ -156,6 +156,8 @@ for side, expected in (("bottom", W), ("top", W), ("left", H), ("right", H)):
 # interfaces measured on the .vtu: edges shared by elements of two categories
 edges = {}
 for block, cats in zip(vtu.cells, vtu.cell_data["category"]):
+    if block.type == "line":
+        continue
     for cell, c in zip(block.data, cats):
         for k in range(len(cell)):
             a, b = int(cell[k]), int(cell[(k + 1) % len(cell)])
@@ -168,6 +170,21 @@ for (a, b), cs in edges.items():
 assert measured and set(measured) == set(k for k in lines if k.startswith("interface_")), (sorted(measured), sorted(lines))
 for k, v in measured.items():
     assert abs(lines[k] - v) <= 1e-9 * v, (k, lines[k], v)
+# the .vtu's own boundary lines say the same, and its partner field points across the seams
+vlines = {}
+for block, kinds, pairs in zip(vtu.cells, vtu.cell_data["boundary"], vtu.cell_data["interface"]):
+    if block.type != "line":
+        continue
+    for e, kind, ab in zip(block.data, kinds, pairs):
+        name = ("bottom", "right", "top", "left")[kind] if kind < 4 else "interface_%d_%d" % (ab[0], ab[1])
+        vlines[name] = vlines.get(name, 0.0) + math.dist(vtu.points[e[0]][:2], vtu.points[e[1]][:2])
+assert set(vlines) == set(lines) and all(abs(vlines[k] - lines[k]) <= 1e-9 * lines[k] for k in lines), (vlines, lines)
+partner = vtu.point_data["partner"]
+assert sum(1 for p in partner if p >= 0) == len(set(i for pair in json.load(open(sys.argv[4]))["partners"] for i in pair))
+for i, p in enumerate(partner):
+    if p >= 0:
+        d = vtu.points[i] - vtu.points[int(p)]
+        assert (abs(abs(d[0]) - W) < 1e-9 and abs(d[1]) < 1e-9) or (abs(d[0]) < 1e-9 and abs(abs(d[1]) - H) < 1e-9), (i, p, d)
 links = msh.gmsh_periodic
 assert len(links) == 2, links
 for dim, (slave, master), affine, pairs in links:
@@ -229,7 +246,7 @@ for ext in ("msh", "inp", "vtu"):
     assert counts == cells, (ext, counts, cells)
     if ext == "vtu":
         per = {}
-        for c in [c for block in m.cell_data["category"] for c in block]:
+        for c in [c for b, block in zip(m.cells, m.cell_data["category"]) if b.type != "line" for c in block]:
             per[int(c)] = per.get(int(c), 0) + 1
         per = {"category_%d" % k: v for k, v in per.items()}
     else:

@@ -474,6 +474,12 @@ TEMPLATE_TEST_CASE("VTU and SVG output", "[io]", PHASEMESH_TEST_KERNELS) {
   std::ostringstream with_categories;
   phasemesh::write_vtu(with_categories, mesh);
   CHECK(with_categories.str().find("Name=\"category\"") != std::string::npos);
+  // ... and then the boundary lines: every border segment (no interface, all one category here)
+  std::size_t border = 0;
+  for (auto h : mesh.halfedges()) border += mesh.is_border(h);
+  CHECK(with_categories.str().find("NumberOfCells=\"" + std::to_string(mesh.number_of_faces() + border) + "\"") !=
+        std::string::npos);
+  CHECK(with_categories.str().find("Name=\"boundary\"") != std::string::npos);
 
   // Element fills need the element maps; with them both fills draw every element.
   phasemesh::Svg_options by_homogeneity;

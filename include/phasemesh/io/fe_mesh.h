@@ -38,8 +38,10 @@
 #include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 
+#include <CGAL/Kernel_traits.h>
 #include <CGAL/number_utils.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <map>
 #include <ostream>
