@@ -117,27 +117,12 @@ public:
     move_partners_ = on && periodic_ != Periodicity::none;
     if (!move_partners_) return;
     partner_.assign(mesh_.num_vertices() + mesh_.number_of_removed_vertices(), Vertex());
-    const Domain& d = runs_.domain();
-    auto match = [&](bool vertical) {
-      std::vector<std::pair<FT, Vertex>> low, high;
-      for (Vertex v : mesh_.vertices()) {
-        const Point& q = mesh_.point(v);
-        const FT across = vertical ? q.x() : q.y(), along = vertical ? q.y() : q.x();
-        if (get(mobility_, v) == Mobility::fixed) continue; // the corners do not move
-        if (across == FT(0)) low.emplace_back(along, v);
-        if (across == (vertical ? FT(d.width) : FT(d.height))) high.emplace_back(along, v);
+    // the corners do not move: only the side nodes' pairs (one each)
+    for (const auto& [a, b] : partner_pairs(mesh_, runs_.domain()))
+      if (get(mobility_, a) != Mobility::fixed && get(mobility_, b) != Mobility::fixed) {
+        partner_[std::size_t(a)] = b;
+        partner_[std::size_t(b)] = a;
       }
-      auto by_position = [](const auto& a, const auto& b) { return a.first < b.first; };
-      std::sort(low.begin(), low.end(), by_position);
-      std::sort(high.begin(), high.end(), by_position);
-      for (std::size_t k = 0; k < std::min(low.size(), high.size()); ++k)
-        if (low[k].first == high[k].first) {
-          partner_[std::size_t(low[k].second)] = high[k].second;
-          partner_[std::size_t(high[k].second)] = low[k].second;
-        }
-    };
-    if (periodic_in_x(periodic_)) match(true);
-    if (periodic_in_y(periodic_)) match(false);
   }
 
   /// `moves` with each moved side node's partner moved alike (when
