@@ -131,12 +131,13 @@ assert sides <= set(inp.point_sets) and all(k.startswith("interface_") for k in 
 PY
 then ok; else bad "gmsh / abaqus files: $out"; fi
 
-# FE boundaries (issue 21): periodic Auto on ellipses484; meshio reads the line
-# groups of the .msh; the sides add up to the domain's sides, the interfaces
-# to the lengths measured independently on the .vtu's elements and categories;
-# $Periodic ties each right/top node to its left/bottom partner; the .inp has
-# the same sets and one-node partner sets.
-out=$("$tool" auto "$data/ellipses484.png" --periodic xy -o "$work/pa.msh" -o "$work/pa.vtu" -o "$work/pa.inp" -o "$work/pa.json")
+# FE boundaries (issue 21): periodic Auto and periodic mesh on ellipses484;
+# meshio reads the line groups of the .msh; the sides add up to the domain's
+# sides, the interfaces to the lengths measured independently on the .vtu's
+# elements and categories; $Periodic ties each right/top node to its
+# left/bottom partner; the .inp has the same sets and one-node partner sets.
+for job in auto mesh; do
+out=$("$tool" "$job" "$data/ellipses484.png" --periodic xy -o "$work/pa.msh" -o "$work/pa.vtu" -o "$work/pa.inp" -o "$work/pa.json")
 if "$python" - "$work/pa.msh" "$work/pa.vtu" "$work/pa.inp" "$work/pa.json" <<'PY'
 import json, math, sys, meshio
 msh, vtu, inp = meshio.read(sys.argv[1]), meshio.read(sys.argv[2]), meshio.read(sys.argv[3])
@@ -225,7 +226,8 @@ for side, test in on.items():
 assert sum(len(faces[k]) for k in on) == sum(1 for b in msh.cells if b.type == "line" for _ in b.data) - sum(
     1 for b, t in zip(msh.cells, msh.cell_data["gmsh:physical"]) if b.type == "line" for x in t if tag_name[int(x)].startswith("interface_"))
 PY
-then ok; else bad "FE boundaries and periodic links: $out"; fi
+then ok; else bad "FE boundaries and periodic links of $job: $out"; fi
+done
 
 # auto: OOF2's CHK6, every format read back by meshio (elements per category), step pictures
 out=$("$tool" auto "$data/small.ppm" --size 20 20 --units pixel --maxscale 150 --minscale 10 --threshold 0.9 \

@@ -15,6 +15,7 @@
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/mesh_2_baseline.h>
 #include <phasemesh/mesh_image.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton_statistics.h>
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -103,19 +104,23 @@ TEMPLATE_TEST_CASE("mesh_image meets its floor, its target and the skeleton's in
     const double pixel = std::min(image.pixel_width(), image.pixel_height());
     const double max_size = bounded ? pixel * uniform(rng, 2, 30) : 0;
     const bool quads = pick(rng, 3) != 0;
+    // (drawn last, so that the other draws are those of the sequences before periodicity)
+    const phasemesh::Periodicity periodicity = phasemesh::Periodicity(pick(rng, 4));
     std::ostringstream log;
     log << "seed " << seed << ": " << what << ", homogeneity " << target << ", min_angle " << min_angle
-        << ", max_size " << max_size << " (physical), quads " << quads;
+        << ", max_size " << max_size << " (physical), quads " << quads << ", periodicity "
+        << phasemesh::to_string(periodicity);
     Mesh mesh;
     try {
-      auto np = params::homogeneity(target).min_angle(min_angle).quads(quads).random_seed(seed);
+      auto np = params::homogeneity(target).min_angle(min_angle).quads(quads).random_seed(seed).periodicity(periodicity);
       const phasemesh::Mesh_image_report report =
           bounded ? phasemesh::mesh_image(mesh, runs, np.max_size(max_size).units(phasemesh::Units::physical))
                   : phasemesh::mesh_image(mesh, runs, np);
       const phasemesh::Skeleton_check check = phasemesh::check_skeleton(mesh, runs.domain());
       const phasemesh::Skeleton_statistics s = phasemesh::skeleton_statistics(mesh, runs);
       std::string problems = shape_problems(mesh, min_angle, max_size);
-      if (!check.valid()) problems += "invalid: " + check.problem + "; ";
+      if (!check.valid()) problems += "invalid: " + check.problem + "; "; // (the partners among the invariants)
+      if (phasemesh::periodicity(mesh) != periodicity) problems += "another periodicity; ";
       if (!(s.homogeneity_index >= target - phasemesh::homogeneity_tolerance)) problems += "index " + std::to_string(s.homogeneity_index) + " below the target; ";
       if (!(std::abs(s.homogeneity_index - report.homogeneity_index) <= 1e-12)) problems += "the report's index is not the mesh's; ";
       if (s.illegal != 0) problems += "illegal elements; ";
@@ -270,6 +275,48 @@ TEMPLATE_TEST_CASE("mesh_image gives the strong guarantee when its visitor throw
     CHECK_THROWS_AS(phasemesh::mesh_image(mesh, runs, params::max_size(4.0).visitor(std::ref(thrower))),
                     std::runtime_error);
     CHECK(fingerprint(mesh) == before);
+  }
+}
+
+TEMPLATE_TEST_CASE("periodic mesh_image matches its sides and keeps the homogeneity of the plain run",
+                   "[mesh_image][periodic]", PHASEMESH_TEST_KERNELS) {
+  // Issue 21: mesh with periodicity xy on ellipses484 and K1_2phase, the index
+  // within 0.002 of the plain run, every side node partnered; x and y alone
+  // with a size bound, which puts refinement's points on the sides.
+  using Mesh = phasemesh::Skeleton<TestType>;
+  for (const std::string name : {"ellipses484.png", "K1_2phase.pgm"}) {
+    const phasemesh::Label_image image = phasemesh::read_label_image(bundled(name));
+    const Category_runs runs(image);
+    const phasemesh::Domain& domain = runs.domain();
+    Mesh plain;
+    const auto a = phasemesh::mesh_image(plain, runs);
+    for (const phasemesh::Periodicity p : {phasemesh::Periodicity::xy, phasemesh::Periodicity::x, phasemesh::Periodicity::y}) {
+      for (const double max_size : {0.0, 60.0 * double(image.width()) / 484}) {
+        INFO(name << ", periodicity " << phasemesh::to_string(p) << ", max_size " << max_size);
+        Mesh periodic;
+        const auto b = max_size > 0 ? phasemesh::mesh_image(periodic, runs, params::periodicity(p).max_size(max_size))
+                                    : phasemesh::mesh_image(periodic, runs, params::periodicity(p));
+        const phasemesh::Skeleton_check check = phasemesh::check_skeleton(periodic, domain);
+        INFO(check.problem);
+        REQUIRE(check.valid()); // the partners matched
+        CHECK(phasemesh::periodicity(periodic) == p);
+        CHECK(shape_problems(periodic, 20, max_size) == "");
+        // every node on a periodic side has a partner (the corners three with xy)
+        std::size_t side_nodes = 0, partnered = 0;
+        for (auto v : periodic.vertices()) {
+          if (!phasemesh::internal::on_periodic_side(periodic.point(v), domain, p)) continue;
+          ++side_nodes;
+          partnered += !phasemesh::partners(periodic, domain, v).empty();
+        }
+        CHECK(side_nodes >= 4);
+        CHECK(partnered == side_nodes);
+        CHECK(b.homogeneity_index >= 0.99 - phasemesh::homogeneity_tolerance);
+        if (max_size == 0) {
+          INFO("index: plain " << a.homogeneity_index << ", periodic " << b.homogeneity_index);
+          CHECK(std::abs(a.homogeneity_index - b.homogeneity_index) <= 0.002);
+        }
+      }
+    }
   }
 }
 

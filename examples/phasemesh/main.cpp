@@ -266,7 +266,7 @@ struct Mesh_command {
   bool no_quads = false;
   std::string units = "pixel";
   unsigned int seed = 0;
-  std::string progress = "auto";
+  std::string progress = "auto", periodic;
 
   void add_to(CLI::App& app) {
     auto* c = app.add_subcommand("mesh", "the finite-element mesh with the fewest elements at a homogeneity target, "
@@ -278,6 +278,7 @@ struct Mesh_command {
     c->add_flag("--no-quads", no_quads, "triangles only (default: quads where they fit, angles within [30, 150])");
     c->add_option("--units", units, "units of --max-size: pixel (default), physical or fractional");
     c->add_option("--seed", seed, "random seed of the smoothing order (default 0)");
+    c->add_option("--periodic", periodic, periodic_help);
     c->add_option("--progress", progress, "a line per stage on stderr: auto (when stderr is a terminal), yes or no");
     outputs.add_to(*c);
     picture.add_to(*c);
@@ -289,6 +290,7 @@ struct Mesh_command {
     outputs.check({image.path});
     const phasemesh::Units u = units_of(units);
     const bool show = shows_progress(progress);
+    const phasemesh::Periodicity periodicity = periodicity_of(periodic);
     const phasemesh::Label_image labels = image.read();
     const phasemesh::Category_runs runs(labels);
     namespace np = phasemesh::parameters;
@@ -297,7 +299,8 @@ struct Mesh_command {
                                 .max_size(max_size ? *max_size : std::numeric_limits<double>::infinity())
                                 .quads(!no_quads)
                                 .units(u)
-                                .random_seed(seed);
+                                .random_seed(seed)
+                                .periodicity(periodicity);
     Mesh mesh;
     // seconds: the stages alone (the progress lines' measurements excluded)
     const double seconds = show ? phasemesh::mesh_image(mesh, runs, parameters.visitor(Mesh_progress_visitor())).seconds

@@ -48,6 +48,11 @@
 //   Units::physical or Units::fractional, for max_size;
 // - random_seed: unsigned int, default 0: the order in which smoothing visits
 //   the nodes; the same seed gives the same mesh;
+// - periodicity: Periodicity::none (default), x, y or xy: the mesh is
+//   periodic (phasemesh/periodicity.h): each node on a periodic side has
+//   its image on the opposite side (the boundaries' nodes there are given
+//   to both sides, and refinement runs again until the points it puts on the
+//   sides match), and the optimizer leaves the sides' nodes where they are;
 // - visitor: a model of Mesh_image_visitor (default: none); it gets
 //   stage(Mesh_image_stage, mesh) after each stage, with the mesh so far,
 //   and the homogeneity index of that mesh; these measurements are not
@@ -68,6 +73,7 @@
 #include <phasemesh/internal/mesh_image/mesh_optimization.h>
 #include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
+#include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
 #include <phasemesh/skeleton_statistics.h>
 #include <phasemesh/units.h>
@@ -132,6 +138,7 @@ struct Settings {
   double max_size = 0; ///< frame units; 0: none
   bool quads = true;
   unsigned int seed = 0;
+  Periodicity periodicity = Periodicity::none;
   double ax = 1, ay = 1, width = 1, height = 1; ///< frame
   double unit = 1; ///< physical length of one frame unit
 };
@@ -149,7 +156,10 @@ Mesh boundary_node_mesh(const Boundary_segments& b, const Domain& domain) {
 }
 
 /// The working mesh as a skeleton: physical coordinates (the sides exactly
-/// on 0 and the domain's width and height), mobility assigned.
+/// on 0 and the domain's width and height), mobility assigned, periodic as
+/// the settings say (the working mesh's periodic sides match: a point of one
+/// side and its image have the same coordinate along them, and so the same
+/// physical one).
 template <class Mesh>
 Mesh to_skeleton(const Work_mesh& w, const Settings& s, const Domain& domain) {
   using FT = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel::FT;
@@ -177,6 +187,7 @@ Mesh to_skeleton(const Work_mesh& w, const Settings& s, const Domain& domain) {
     out.add_face(corners);
   }
   assign_boundary_mobility(out, domain);
+  set_periodicity(out, s.periodicity);
   return out;
 }
 
@@ -201,6 +212,7 @@ Mesh_image_report mesh_image_worker(Mesh& mesh, const Category_runs& runs,
   s.quads = choose_parameter(get_parameter(np, internal_np::quads), true);
   const Units units = choose_parameter(get_parameter(np, internal_np::units), Units::pixel);
   s.seed = static_cast<unsigned int>(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u));
+  s.periodicity = choose_parameter(get_parameter(np, internal_np::periodicity), Periodicity::none);
   constexpr bool measure = !parameters::is_default_parameter<NamedParameters, CGAL::internal_np::visitor_t>::value;
   auto visitor = choose_parameter(get_parameter(np, CGAL::internal_np::visitor), Mesh_image_visitor());
 
@@ -278,6 +290,8 @@ Mesh_image_report mesh_image_worker(Mesh& mesh, const Category_runs& runs,
       const mi::Boundary_chains chains = mi::trace_boundaries(clean);
       mi::Boundary_simplifier simplifier(chains, 60, s.ax, s.ay);
       r.boundary = simplifier.simplify(std::max(0.0, budget - double(changed)), 5);
+      mi::match_periodic_sides(r.boundary, long(labels.width), long(labels.height), periodic_in_x(s.periodicity),
+                               periodic_in_y(s.periodicity));
       const double unspent = budget - double(changed) - r.boundary.area_error;
       // Cleaning and simplification should stop at the same price per node:
       // the components at most `speck_weight` times the simplification's
@@ -307,6 +321,8 @@ Mesh_image_report mesh_image_worker(Mesh& mesh, const Category_runs& runs,
     options.quads = s.quads;
     options.ax = s.ax;
     options.ay = s.ay;
+    options.periodic_x = periodic_in_x(s.periodicity);
+    options.periodic_y = periodic_in_y(s.periodicity);
     mi::Working_mesh work = mi::build_working_mesh(r.boundary, s.width, s.height, options);
     auto stage_mesh = [&](const char* name) {
       if constexpr (measure) {

@@ -125,6 +125,11 @@ public:
       }
   }
 
+  /// The partner that moves with v (move_partners), or a null vertex.
+  Vertex partner_of(Vertex v) const {
+    return move_partners_ && std::size_t(v) < partner_.size() ? partner_[std::size_t(v)] : Vertex();
+  }
+
   /// `moves` with each moved side node's partner moved alike (when
   /// move_partners is on). A trial that moves a node and its partner to
   /// places that are not each other's image (Snap Nodes on an element that
@@ -604,14 +609,20 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
   std::vector<typename Mesh::Vertex_index> nodes;
   std::size_t failures = 0;
   // refused[v]: 0 unknown, 1 refused, 2 refused with every trial illegal; reset
-  // when a node of an element at v moves
+  // when a node of an element at v moves. A side node that moves with its
+  // partner also depends on the elements at the partner (its trial and its
+  // energy change take them in): it is reset with them.
   const bool skip_refused = repeatable_trials && temperature == 0;
   std::vector<unsigned char> refused_before(skip_refused ? mover.mesh().num_vertices() : 0, 0);
   auto changed_around = [&](typename Mesh::Vertex_index moved) {
     Mesh& mesh = mover.mesh();
     for (auto h : CGAL::halfedges_around_target(mesh.halfedge(moved), mesh))
       if (!mesh.is_border(h))
-        for (auto w : CGAL::vertices_around_face(h, mesh)) refused_before[std::size_t(w)] = 0;
+        for (auto w : CGAL::vertices_around_face(h, mesh)) {
+          refused_before[std::size_t(w)] = 0;
+          const auto u = mover.partner_of(w);
+          if (u != typename Mesh::Vertex_index()) refused_before[std::size_t(u)] = 0;
+        }
   };
   // At T = 0 Average Energy only asks whether deltaE < 0: a move proven
   // refused by a bound need not be measured (the same decisions).
@@ -646,7 +657,7 @@ Node_move_report fiddle_nodes(const char* name, Visitor visitor, Node_mover<Mesh
         ++accepted;
         reduction -= changes[*choice].delta_energy;
         if (skip_refused)
-          for (const auto& move : candidates[*choice]) changed_around(move.first);
+          for (const auto& move : mover.with_partners(candidates[*choice])) changed_around(move.first);
       } else {
         ++refused;
         const bool all_illegal =

@@ -281,6 +281,53 @@ private:
   std::vector<std::vector<std::uint32_t>> cells_;
 };
 
+/// Periodic sides (issue 21, doc/periodicity.md): every node on a periodic
+/// side of the image's rectangle [0, width] x [0, height] (pixel corners) gets
+/// a node at the same place on the opposite side, and each of these sides'
+/// segments runs between consecutive nodes, so that the two sides have the
+/// same nodes. `periodic_x` pairs the left and right sides, `periodic_y` the
+/// bottom and top. The added nodes lie on straight border segments: the
+/// boundaries' topology and the area error do not change.
+inline void match_periodic_sides(Boundary_segments& b, long width, long height, bool periodic_x, bool periodic_y) {
+  auto match = [&](bool vertical, long extent) {
+    // vertical: the sides x = 0 and x = extent, nodes ordered by y
+    auto across = [&](const Corner& c) { return vertical ? c.x : c.y; };
+    auto along = [&](const Corner& c) { return vertical ? c.y : c.x; };
+    std::vector<long> at;
+    for (const Corner& c : b.nodes)
+      if (across(c) == 0 || across(c) == extent) at.push_back(along(c));
+    std::sort(at.begin(), at.end());
+    at.erase(std::unique(at.begin(), at.end()), at.end());
+    b.segments.erase(std::remove_if(b.segments.begin(), b.segments.end(),
+                                    [&](const std::pair<std::uint32_t, std::uint32_t>& s) {
+                                      const long u = across(b.nodes[s.first]), v = across(b.nodes[s.second]);
+                                      return u == v && (u == 0 || u == extent);
+                                    }),
+                     b.segments.end());
+    for (const long side : {0L, extent}) {
+      std::vector<std::pair<long, std::uint32_t>> nodes; // (along, node) on this side
+      for (std::uint32_t k = 0; k < b.nodes.size(); ++k)
+        if (across(b.nodes[k]) == side) nodes.emplace_back(along(b.nodes[k]), k);
+      std::sort(nodes.begin(), nodes.end());
+      std::vector<std::uint32_t> chain;
+      std::size_t next = 0;
+      for (const long a : at) {
+        while (next < nodes.size() && nodes[next].first < a) ++next;
+        if (next < nodes.size() && nodes[next].first == a) {
+          chain.push_back(nodes[next].second);
+        } else {
+          chain.push_back(std::uint32_t(b.nodes.size()));
+          b.nodes.push_back(vertical ? Corner{side, a} : Corner{a, side});
+        }
+      }
+      for (std::size_t k = 1; k < chain.size(); ++k) b.segments.emplace_back(chain[k - 1], chain[k]);
+    }
+  };
+  if (periodic_x) match(true, width);
+  if (periodic_y) match(false, height);
+  std::sort(b.segments.begin(), b.segments.end());
+}
+
 } // namespace mesh_image
 } // namespace internal
 } // namespace phasemesh

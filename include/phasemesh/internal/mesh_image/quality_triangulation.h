@@ -48,6 +48,8 @@
 #include <cstdint>
 #include <limits>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -95,6 +97,8 @@ struct Triangulation_options {
   bool open_blocks = true;      ///< drop single cells and spurs
   bool band_lattice = true;     ///< a triangular lattice between the cells and the boundaries
   double ax = 1, ay = 1;        ///< a pixel's width and height in the mesh's coordinates
+  bool periodic_x = false, periodic_y = false; ///< the sides to match (match_periodic_sides)
+  std::size_t periodic_rounds = 64; ///< refinements that may be needed until they match
 };
 
 namespace detail {
@@ -260,6 +264,87 @@ inline Quad_cells quad_cells(const Boundary_segments& boundary, double width, do
   return q;
 }
 
+/// Periodic sides: refinement splits the segments of a side where it needs
+/// to, and not those of the opposite side; each point a side has and its
+/// opposite side has not is inserted there (on a constrained segment, which
+/// it splits), and refinement runs again, until the two sides of each
+/// periodic pair have points at the same coordinates along them. Two points
+/// of opposite sides within `tolerance` of each other along them (the same
+/// point, reached by two roundings: a cell line and a split point, say) are
+/// made equal instead, the one refinement put there moved onto the other,
+/// so that no sliver of a segment is made between them. The side points are
+/// then fixed (the optimizer neither moves nor removes them).
+template <class Cdt, class Refine>
+void match_periodic_points(Cdt& cdt, double width, double height, const Triangulation_options& options,
+                           Refine refine) {
+  using Point = typename Cdt::Point;
+  using Vertex_handle = typename Cdt::Vertex_handle;
+  const double tolerance = 1e-9 * std::max(width, height);
+  auto on_side = [&](const Point& p) {
+    return (options.periodic_x && (p.x() == 0 || p.x() == width)) ||
+           (options.periodic_y && (p.y() == 0 || p.y() == height));
+  };
+  for (std::size_t round = 0;; ++round) {
+    // each side's points by their coordinate along it: left, right, bottom, top
+    std::vector<std::pair<double, Vertex_handle>> sides[4];
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+      const Point& p = v->point();
+      if (options.periodic_x && (p.x() == 0 || p.x() == width)) sides[p.x() == 0 ? 0 : 1].emplace_back(p.y(), v);
+      if (options.periodic_y && (p.y() == 0 || p.y() == height)) sides[p.y() == 0 ? 2 : 3].emplace_back(p.x(), v);
+    }
+    std::vector<std::pair<Point, Vertex_handle>> missing; // a point and a vertex of its side to start from
+    for (int a = 0; a < 4; a += 2) {
+      auto& one = sides[a];
+      auto& other = sides[a + 1];
+      if (one.empty()) continue;
+      std::sort(one.begin(), one.end());
+      std::sort(other.begin(), other.end());
+      // along: the coordinate along the side; which: the side (a or a + 1)
+      auto point_at = [&](double along, int which) {
+        const double across = which == 0 ? 0 : which == 1 ? width : which == 2 ? 0 : height;
+        return which < 2 ? Point(across, along) : Point(along, across);
+      };
+      // a point of `from` (side `which`) with nothing at its place on `to`:
+      // moved onto a point within the tolerance, or missing there
+      auto unmatched = [&](std::vector<std::pair<double, Vertex_handle>>& from, int which,
+                           std::vector<std::pair<double, Vertex_handle>>& to) {
+        for (auto& [t, v] : from) {
+          const auto next = std::lower_bound(to.begin(), to.end(), std::make_pair(t, Vertex_handle()),
+                                             [](const auto& x, const auto& y) { return x.first < y.first; });
+          if (next != to.end() && next->first == t) continue;
+          auto near = to.end();
+          if (next != to.end() && next->first - t <= tolerance) near = next;
+          if (next != to.begin() && t - std::prev(next)->first <= tolerance &&
+              (near == to.end() || t - std::prev(next)->first < near->first - t))
+            near = std::prev(next);
+          if (near == to.end()) {
+            missing.emplace_back(point_at(t, which ^ 1), to.front().second);
+          } else if (!v->info().value) { // a point of refinement moves onto the other
+            v->set_point(point_at(near->first, which));
+            t = near->first;
+          } else {
+            near->second->set_point(point_at(t, which ^ 1));
+            near->first = t;
+          }
+        }
+      };
+      unmatched(one, a, other);
+      std::sort(other.begin(), other.end());
+      unmatched(other, a + 1, one);
+    }
+    if (missing.empty()) {
+      for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+        if (on_side(v->point())) v->info().value = true;
+      return;
+    }
+    if (round == options.periodic_rounds)
+      throw std::logic_error("mesh_image: the periodic sides still differ after " + std::to_string(round) +
+                             " refinements");
+    for (const auto& [p, v] : missing) cdt.insert(p, v->face());
+    refine();
+  }
+}
+
 /// The working mesh of `boundary` on [0, width] x [0, height] (see the file
 /// comment).
 /// One attempt of build_working_mesh with these cells (none if empty);
@@ -394,16 +479,20 @@ inline bool try_working_mesh(const Boundary_segments& boundary, double width, do
   // with thousands of cells that walk was a fifth of the whole run.
   using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
   using Mesher = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
-  Mesher mesher(cdt, Criteria(s * s, options.max_size));
-  if (!seeds.empty()) {
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(true);
-    for (std::size_t k = 0; k < seeds.size(); ++k) {
-      const Cdt::Face_handle f = cdt.locate(seeds[k], seed_corner[k]->face());
-      if (f != Cdt::Face_handle()) Mesher::propagate_marks(f, false);
+  auto refine = [&] {
+    Mesher mesher(cdt, Criteria(s * s, options.max_size));
+    if (!seeds.empty()) {
+      for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(true);
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        const Cdt::Face_handle f = cdt.locate(seeds[k], seed_corner[k]->face());
+        if (f != Cdt::Face_handle()) Mesher::propagate_marks(f, false);
+      }
     }
-  }
-  mesher.init(!seeds.empty()); // (no seed: the convex hull, as refine_Delaunay_mesh_2 marks it)
-  mesher.refine_mesh();
+    mesher.init(!seeds.empty()); // (no seed: the convex hull, as refine_Delaunay_mesh_2 marks it)
+    mesher.refine_mesh();
+  };
+  refine();
+  if (options.periodic_x || options.periodic_y) match_periodic_points(cdt, width, height, options, refine);
 
   // To a Surface_mesh with the boundary nodes and cell corners fixed, the
   // points refinement put on a constrained segment sliding along it, and the
