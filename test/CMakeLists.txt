@@ -81,6 +81,7 @@ function(phasemesh_compile_fail_test name expected)
 endfunction()
 phasemesh_compile_fail_test(wrong_image "the image type needs category(i, j)")
 phasemesh_compile_fail_test(wrong_mesh "the mesh's points must be the Point_2")
+phasemesh_compile_fail_test(unread_parameter "a named parameter that this function does not read")
 
 
 # The manual (doc/Doxyfile) builds without a warning: doxygen fails on one.

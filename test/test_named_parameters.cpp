@@ -5,8 +5,10 @@
 #include "test_support.h"
 
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/skeleton.h>
+#include <phasemesh/smooth.h>
 
 #include <CGAL/boost/graph/copy_face_graph.h>
 #include <catch2/catch.hpp>
@@ -61,4 +63,23 @@ TEST_CASE("a CGAL function reads a phasemesh pack", "[named_parameters]") {
   CGAL::copy_face_graph(source, target, params::vertex_point_map(get(CGAL::vertex_point, source)),
                         params::vertex_point_map(get(CGAL::vertex_point, target)));
   CHECK(target.number_of_faces() == 4);
+}
+
+TEST_CASE("the names a function reads: every pack's names are seen, of both kinds", "[named_parameters]") {
+  // The compile-time check (phasemesh/internal/named_parameter_check.h) walks
+  // a pack's names; that a name outside a function's list does not compile is
+  // the compile-fail test compile_fail_unread_parameter.
+  namespace pi = phasemesh::internal;
+  namespace pn = phasemesh::internal_np;
+  namespace cn = CGAL::internal_np;
+  using Mixed = decltype(phasemesh::parameters::random_seed(7).delta(2.0).geom_traits(phasemesh_test::Epick()));
+  static_assert(std::is_same<pi::Pack_tags<Mixed>::type, pi::Tag_list<cn::geom_traits_t, pn::delta_t, cn::random_seed_t>>::value);
+  using Cgal_only = decltype(CGAL::parameters::random_seed(7).number_of_iterations(2));
+  static_assert(std::is_same<pi::Pack_tags<Cgal_only>::type, pi::Tag_list<cn::number_of_iterations_t, cn::random_seed_t>>::value);
+  static_assert(std::is_same<pi::Pack_tags<phasemesh::parameters::Default_named_parameters>::type, pi::Tag_list<cn::all_default_t>>::value);
+  using Reads = pi::Reads<pn::delta_t, cn::random_seed_t>;
+  static_assert(Reads::has<pn::delta_t>() && Reads::has<cn::random_seed_t>() && !Reads::has<pn::alpha_t>());
+  static_assert(Reads::has<cn::geom_traits_t>() && Reads::has<cn::all_default_t>()); // read by all
+  CHECK(pi::check_named_parameters<Reads>(phasemesh::parameters::random_seed(7).delta(2.0)));
+  CHECK(pi::check_named_parameters<pi::Smooth_reads>(CGAL::parameters::random_seed(7)));
 }

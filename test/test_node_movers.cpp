@@ -518,7 +518,7 @@ TEST_CASE("periodic random modifiers match OOF2's periodic realisations over 16 
   // realisation of its random sequence; ours is judged by the median over
   // 16 seeds of the mean effective energy at the case's alpha (lower is
   // better): at most 1 % above OOF2's. Smooth is the exception: its median is
-  // 1.35 % above OOF2's realisation (which is the best of our 16 seeds; the
+  // 1.39 % above OOF2's realisation (which is within our 16 seeds' range; the
   // non-periodic Smooth of the same start is 0.5 % below), so it is held to
   // 2 % here and the miss is recorded in doc/periodicity.md.
   using Mesh = phasemesh::Skeleton<Epick>;

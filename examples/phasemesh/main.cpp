@@ -551,18 +551,15 @@ struct Node_mover_command {
     Skeleton_input in = Skeleton_input::read(skeleton, image);
     const phasemesh::Category_runs runs(in.image);
     namespace np = phasemesh::parameters;
-    const auto parameters = np::node_targets(t)
-                                .acceptance_criterion(c)
-                                .temperature(temperature)
-                                .delta(delta)
-                                .iteration_control(phasemesh::Iteration_control::fixed(iterations))
-                                .random_seed(seed);
+    // each mover gets the names it reads (another name does not compile)
+    const auto common = np::node_targets(t).acceptance_criterion(c).random_seed(seed);
+    const auto iterated = common.iteration_control(phasemesh::Iteration_control::fixed(iterations));
     const auto start = std::chrono::steady_clock::now();
     switch (which) {
-    case Which::anneal: phasemesh::anneal(in.mesh, runs, parameters); break;
-    case Which::smooth: phasemesh::smooth(in.mesh, runs, parameters); break;
-    case Which::snap_nodes: phasemesh::snap_nodes(in.mesh, runs, parameters); break;
-    case Which::snap_anneal: phasemesh::snap_anneal(in.mesh, runs, parameters); break;
+    case Which::anneal: phasemesh::anneal(in.mesh, runs, iterated.temperature(temperature).delta(delta)); break;
+    case Which::smooth: phasemesh::smooth(in.mesh, runs, iterated.temperature(temperature)); break;
+    case Which::snap_nodes: phasemesh::snap_nodes(in.mesh, runs, common); break;
+    case Which::snap_anneal: phasemesh::snap_anneal(in.mesh, runs, iterated); break;
     case Which::fix_illegal: phasemesh::fix_illegal_elements(in.mesh, runs, np::random_seed(seed)); break;
     case Which::relax:
       phasemesh::relax(in.mesh, runs, np::alpha(alpha).gamma(gamma).number_of_iterations(iterations));
@@ -647,10 +644,10 @@ struct Topology_command {
     Skeleton_input in = Skeleton_input::read(skeleton, image);
     const phasemesh::Category_runs runs(in.image);
     namespace np = phasemesh::parameters;
-    const auto parameters = np::element_targets(t).acceptance_criterion(c).split_method(m).random_seed(seed);
+    const auto parameters = np::element_targets(t).acceptance_criterion(c).random_seed(seed);
     const auto start = std::chrono::steady_clock::now();
     switch (which) {
-    case Which::split_quads: phasemesh::split_quads(in.mesh, runs, parameters); break;
+    case Which::split_quads: phasemesh::split_quads(in.mesh, runs, parameters.split_method(m)); break;
     case Which::merge_triangles: phasemesh::merge_triangles(in.mesh, runs, parameters); break;
     case Which::swap_edges: phasemesh::swap_edges(in.mesh, runs, parameters); break;
     case Which::rationalize: {

@@ -22,6 +22,7 @@
 #ifndef PHASEMESH_ANNEAL_H
 #define PHASEMESH_ANNEAL_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 
@@ -33,9 +34,17 @@ inline double anneal_max_delta(const Domain& domain) {
   return std::max(1000.0, double(std::max(domain.pixels_x, domain.pixels_y)));
 }
 
+namespace internal {
+/// The named parameters anneal reads (doc/named_parameters.md).
+struct Anneal_reads : Reads<internal_np::node_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t, internal_np::iteration_control_t,
+            internal_np::temperature_t, internal_np::delta_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report anneal(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Anneal_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using FT = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel::FT;
   return internal::run_node_mover("anneal", mesh, runs, np, true, [&](auto& mover, internal::Random& random, const auto& p) {

@@ -77,6 +77,7 @@
 #include <phasemesh/concepts.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/node_targets.h>
@@ -359,9 +360,17 @@ Auto_skeleton_report auto_skeleton_worker(Mesh& mesh, const Category_runs& runs,
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters auto_skeleton reads (doc/named_parameters.md).
+struct Auto_skeleton_reads : Reads<internal_np::auto_steps_t, internal_np::maxscale_t, internal_np::minscale_t,
+            internal_np::threshold_t, internal_np::units_t, internal_np::periodicity_t,
+            internal_np::report_homogeneity_t, CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Auto_skeleton_report auto_skeleton(Mesh& mesh, const Category_runs& runs,
                                    const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Auto_skeleton_reads>(np);
   if constexpr (check_skeleton_mesh<Mesh>()) return internal::auto_skeleton_worker(mesh, runs, np);
   else return Auto_skeleton_report();
 }

@@ -24,6 +24,7 @@
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/internal/exact_number.h>
 #include <phasemesh/internal/lazy_double.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/pixel_geometry.h>
 #include <phasemesh/legality.h>
 #include <phasemesh/internal/mesh_geometry.h>
@@ -230,12 +231,18 @@ Category_areas<typename GeomTraits::FT> category_areas(const Point* corners, std
   return result;
 }
 
+namespace internal {
+/// The named parameters element_category_areas reads (doc/named_parameters.md).
+struct Element_category_areas_reads : Reads<CGAL::internal_np::vertex_point_t> {};
+} // namespace internal
+
 /// The category areas of face `f` of `mesh`. Named parameters: geom_traits,
 /// vertex_point_map.
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 auto element_category_areas(typename boost::graph_traits<Mesh>::face_descriptor f, const Mesh& mesh,
                             const Category_runs& runs,
                             const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Element_category_areas_reads>(np);
   const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
   const auto e = internal::element_points(f, mesh, vpm);
   return category_areas(e.point.data(), e.size, runs, gt);

@@ -16,6 +16,7 @@
 #ifndef PHASEMESH_FIX_ILLEGAL_ELEMENTS_H
 #define PHASEMESH_FIX_ILLEGAL_ELEMENTS_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 
@@ -32,9 +33,15 @@ struct Fix_illegal_report {
   std::size_t moves = 0;
 };
 
+namespace internal {
+/// The named parameters fix_illegal_elements reads (doc/named_parameters.md).
+struct Fix_illegal_elements_reads : Reads<CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Fix_illegal_report fix_illegal_elements(Mesh& mesh, const Category_runs& runs,
                                         const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Fix_illegal_elements_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using Face = typename Mesh::Face_index;

@@ -43,6 +43,7 @@
 #include <phasemesh/concepts.h>
 #include <phasemesh/domain.h>
 #include <phasemesh/exceptions.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/periodicity.h>
 #include <phasemesh/skeleton.h>
@@ -155,10 +156,17 @@ void make_grid_skeleton_worker(Mesh& mesh, const Domain& domain, std::size_t x_e
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters make_grid_skeleton reads (doc/named_parameters.md).
+struct Make_grid_skeleton_reads : Reads<internal_np::element_shape_t, internal_np::arrangement_t, internal_np::periodicity_t,
+            CGAL::internal_np::random_seed_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 void make_grid_skeleton(Mesh& mesh, const Domain& domain, std::size_t x_elements,
                         std::size_t y_elements,
                         const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Make_grid_skeleton_reads>(np);
   if constexpr (check_skeleton_mesh<Mesh>())
     internal::make_grid_skeleton_worker(mesh, domain, x_elements, y_elements, np);
 }

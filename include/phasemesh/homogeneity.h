@@ -17,6 +17,7 @@
 #include <phasemesh/category_areas.h>
 #include <phasemesh/category_runs.h>
 #include <phasemesh/internal/element_points.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/legality.h>
 #include <phasemesh/internal/mesh_geometry.h>
 #include <phasemesh/named_function_parameters.h>
@@ -63,22 +64,34 @@ Element_homogeneity<typename GeomTraits::FT> homogeneity(const Point* corners, s
   return homogeneity_of(category_areas(corners, n, runs, gt));
 }
 
+namespace internal {
+/// The named parameters element_homogeneity reads (doc/named_parameters.md).
+struct Element_homogeneity_reads : Reads<CGAL::internal_np::vertex_point_t> {};
+} // namespace internal
+
 /// The homogeneity of face `f` of `mesh`. Named parameters: geom_traits,
 /// vertex_point_map.
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 auto element_homogeneity(typename boost::graph_traits<Mesh>::face_descriptor f, const Mesh& mesh,
                          const Category_runs& runs,
                          const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Element_homogeneity_reads>(np);
   const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
   const auto e = internal::element_points(f, mesh, vpm);
   return homogeneity(e.point.data(), e.size, runs, gt);
 }
+
+namespace internal {
+/// The named parameters compute_homogeneity reads (doc/named_parameters.md).
+struct Compute_homogeneity_reads : Reads<CGAL::internal_np::vertex_point_t> {};
+} // namespace internal
 
 /// Writes every element's homogeneity and dominant category into
 /// f:homogeneity and f:category.
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 void compute_homogeneity(Mesh& mesh, const Category_runs& runs,
                          const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Compute_homogeneity_reads>(np);
   auto h_map = homogeneity_map(mesh);
   auto c_map = category_map(mesh);
   for (auto f : mesh.faces()) {

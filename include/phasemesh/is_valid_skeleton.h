@@ -32,6 +32,7 @@
 
 #include <phasemesh/domain.h>
 #include <phasemesh/internal/exact_number.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/legality.h>
 #include <phasemesh/internal/mesh_geometry.h>
 #include <phasemesh/named_function_parameters.h>
@@ -57,9 +58,15 @@ struct Skeleton_check {
   explicit operator bool() const { return valid(); }
 };
 
+namespace internal {
+/// The named parameters check_skeleton reads (doc/named_parameters.md).
+struct Check_skeleton_reads : Reads<CGAL::internal_np::vertex_point_t, internal_np::illegal_elements_allowed_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Skeleton_check check_skeleton(const Mesh& mesh, const Domain& domain,
                               const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Check_skeleton_reads>(np);
   const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
   using Point = typename boost::property_traits<std::decay_t<decltype(vpm)>>::value_type;
   using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
@@ -87,7 +94,8 @@ Skeleton_check check_skeleton(const Mesh& mesh, const Domain& domain,
   }
   if (!parameters::choose_parameter(parameters::get_parameter(np, internal_np::illegal_elements_allowed), false))
     for (auto f : faces(mesh))
-      if (is_illegal_element(f, mesh, np)) return fail("element ", std::size_t(f), " is illegal");
+      if (is_illegal_element(f, mesh, parameters::vertex_point_map(vpm).geom_traits(gt)))
+        return fail("element ", std::size_t(f), " is illegal");
 
   std::size_t border_cycles = 0;
   for (auto h : halfedges(mesh)) {
@@ -138,10 +146,16 @@ Skeleton_check check_skeleton(const Mesh& mesh, const Domain& domain,
   return {};
 }
 
+namespace internal {
+/// The named parameters is_valid_skeleton reads (doc/named_parameters.md).
+struct Is_valid_skeleton_reads : Reads<CGAL::internal_np::vertex_point_t, internal_np::illegal_elements_allowed_t> {};
+} // namespace internal
+
 /// True iff check_skeleton(mesh, domain, np) finds no problem.
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 bool is_valid_skeleton(const Mesh& mesh, const Domain& domain,
                        const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Is_valid_skeleton_reads>(np);
   return check_skeleton(mesh, domain, np).valid();
 }
 

@@ -18,6 +18,7 @@
 
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/internal/mesh_geometry.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/named_function_parameters.h>
 
 #include <CGAL/boost/graph/helpers.h>
@@ -56,19 +57,31 @@ bool is_illegal_polygon(const Point* p, std::size_t n, const GeomTraits& gt) {
   return false;
 }
 
+namespace internal {
+/// The named parameters is_illegal_element reads (doc/named_parameters.md).
+struct Is_illegal_element_reads : Reads<CGAL::internal_np::vertex_point_t> {};
+} // namespace internal
+
 /// True iff face `f` of `mesh` is an illegal element.
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 bool is_illegal_element(typename boost::graph_traits<Mesh>::face_descriptor f, const Mesh& mesh,
                         const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Is_illegal_element_reads>(np);
   const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
   const auto e = internal::element_points(f, mesh, vpm);
   return is_illegal_polygon(e.point.data(), e.size, gt);
 }
 
+namespace internal {
+/// The named parameters number_of_illegal_elements reads (doc/named_parameters.md).
+struct Number_of_illegal_elements_reads : Reads<CGAL::internal_np::vertex_point_t> {};
+} // namespace internal
+
 /// Number of illegal elements of `mesh`.
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 std::size_t number_of_illegal_elements(const Mesh& mesh,
                                        const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Number_of_illegal_elements_reads>(np);
   std::size_t n = 0;
   for (auto f : faces(mesh))
     if (is_illegal_element(f, mesh, np)) ++n;

@@ -14,6 +14,7 @@
 #ifndef PHASEMESH_MERGE_TRIANGLES_H
 #define PHASEMESH_MERGE_TRIANGLES_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/topology_change.h>
 
@@ -21,9 +22,16 @@
 
 namespace phasemesh {
 
+namespace internal {
+/// The named parameters merge_triangles reads (doc/named_parameters.md).
+struct Merge_triangles_reads : Reads<internal_np::element_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report merge_triangles(Mesh& mesh, const Category_runs& runs,
                                 const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Merge_triangles_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Face = typename Mesh::Face_index;
   return internal::two_element_pass("merge_triangles", mesh, runs, np, [&](auto& mover, Face f, const std::set<Face>& processed) {

@@ -46,6 +46,7 @@
 #include <phasemesh/concepts.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/mesh_image/pixel_boundaries.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/skeleton.h>
 #include <phasemesh/units.h>
@@ -208,9 +209,16 @@ Mesh_2_baseline_report mesh_2_baseline_worker(Mesh& mesh, const Category_runs& r
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters mesh_2_baseline reads (doc/named_parameters.md).
+struct Mesh_2_baseline_reads : Reads<internal_np::max_size_t, internal_np::shape_bound_t, internal_np::simplification_tolerance_t,
+            internal_np::units_t, CGAL::internal_np::number_of_iterations_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Mesh_2_baseline_report mesh_2_baseline(Mesh& mesh, const Category_runs& runs,
                                        const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Mesh_2_baseline_reads>(np);
   if constexpr (check_skeleton_mesh<Mesh>()) return internal::mesh_2_baseline_worker(mesh, runs, np);
   else return Mesh_2_baseline_report();
 }

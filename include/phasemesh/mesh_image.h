@@ -71,6 +71,7 @@
 #include <phasemesh/concepts.h>
 #include <phasemesh/exceptions.h>
 #include <phasemesh/internal/mesh_image/mesh_optimization.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/periodicity.h>
@@ -398,9 +399,17 @@ Mesh_image_report mesh_image_worker(Mesh& mesh, const Category_runs& runs,
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters mesh_image reads (doc/named_parameters.md).
+struct Mesh_image_reads : Reads<internal_np::homogeneity_t, internal_np::min_angle_t, internal_np::max_size_t,
+            internal_np::quads_t, internal_np::units_t, internal_np::periodicity_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Mesh_image_report mesh_image(Mesh& mesh, const Category_runs& runs,
                              const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Mesh_image_reads>(np);
   if constexpr (check_skeleton_mesh<Mesh>()) return internal::mesh_image_worker(mesh, runs, np);
   else return Mesh_image_report();
 }

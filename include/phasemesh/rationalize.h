@@ -44,6 +44,7 @@
 #ifndef PHASEMESH_RATIONALIZE_H
 #define PHASEMESH_RATIONALIZE_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/lazy_double.h>
 #include <phasemesh/internal/local_change.h>
@@ -325,9 +326,16 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters rationalize reads (doc/named_parameters.md).
+struct Rationalize_reads : Reads<internal_np::element_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t, internal_np::rationalizers_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report rationalize(Mesh& mesh, const Category_runs& runs,
                             const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Rationalize_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   return internal::rationalize_elements(mesh, runs, np, false);
 }

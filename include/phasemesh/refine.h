@@ -48,6 +48,7 @@
 #ifndef PHASEMESH_REFINE_H
 #define PHASEMESH_REFINE_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/category_runs.h>
 #include <phasemesh/exceptions.h>
@@ -91,12 +92,25 @@ Refine_report refine_skeleton(Mesh& mesh, const Category_runs& runs, const Named
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters refine reads (doc/named_parameters.md).
+struct Refine_reads : Reads<internal_np::refinement_targets_t, internal_np::minlength_t, internal_np::rule_set_t,
+            internal_np::alpha_t, CGAL::internal_np::visitor_t, internal_np::divider_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Refine_report refine(Mesh& mesh, const Category_runs& runs,
                      const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Refine_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   return internal::refine_skeleton(mesh, runs, np, nullptr);
 }
+
+namespace internal {
+/// The named parameters snap_refine reads (doc/named_parameters.md).
+struct Snap_refine_reads : Reads<internal_np::refinement_targets_t, internal_np::minlength_t, internal_np::rule_set_t,
+            internal_np::alpha_t, CGAL::internal_np::visitor_t> {};
+} // namespace internal
 
 /// The paper's Snap Refine: refine(mesh, runs, np) with the transition-point
 /// divider (OOF2 2.3 has no separate modifier). Same named parameters but
@@ -104,6 +118,7 @@ Refine_report refine(Mesh& mesh, const Category_runs& runs,
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Refine_report snap_refine(Mesh& mesh, const Category_runs& runs,
                           const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Snap_refine_reads>(np);
   return refine(mesh, runs, np.divider(Refinement_divider::transition_points));
 }
 

@@ -46,6 +46,7 @@
 #define PHASEMESH_RELAX_H
 
 #include <phasemesh/internal/lazy_double.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/node_mover.h>
 #include <phasemesh/internal/rollback.h>
 
@@ -183,8 +184,15 @@ inline std::array<double, 3> relax_offset(const double* x, const double* y, std:
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters relax reads (doc/named_parameters.md).
+struct Relax_reads : Reads<internal_np::alpha_t, internal_np::gamma_t, CGAL::internal_np::number_of_iterations_t,
+            CGAL::internal_np::visitor_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Relax_report relax(Mesh& mesh, const Category_runs& runs, const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Relax_reads>(np);
   using parameters::choose_parameter;
   using parameters::get_parameter;
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;

@@ -21,6 +21,7 @@
 #include <phasemesh/energy.h>
 #include <phasemesh/homogeneity.h>
 #include <phasemesh/internal/element_points.h>
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/legality.h>
 #include <phasemesh/internal/mesh_geometry.h>
 #include <phasemesh/named_function_parameters.h>
@@ -62,9 +63,15 @@ struct Skeleton_statistics {
   std::size_t below_0_9 = 0;
 };
 
+namespace internal {
+/// The named parameters measure_elements reads (doc/named_parameters.md).
+struct Measure_elements_reads : Reads<CGAL::internal_np::vertex_point_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 std::vector<Element_measure> measure_elements(const Mesh& mesh, const Category_runs& runs,
                                               const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Measure_elements_reads>(np);
   const auto [vpm, gt] = internal::mesh_geometry(mesh, np);
   auto vector = gt.construct_vector_2_object();
   auto dot = gt.compute_scalar_product_2_object();
@@ -147,10 +154,16 @@ Skeleton_statistics statistics_of(const Mesh& mesh, const std::vector<Element_me
   return s;
 }
 
+namespace internal {
+/// The named parameters skeleton_statistics reads (doc/named_parameters.md).
+struct Skeleton_statistics_reads : Reads<CGAL::internal_np::vertex_point_t> {};
+} // namespace internal
+
 /// The statistics of `mesh` measured against `runs` (see the file comment).
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Skeleton_statistics skeleton_statistics(const Mesh& mesh, const Category_runs& runs,
                                         const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Skeleton_statistics_reads>(np);
   return statistics_of(mesh, measure_elements(mesh, runs, np), runs.domain());
 }
 

@@ -11,6 +11,7 @@
 #ifndef PHASEMESH_SMOOTH_H
 #define PHASEMESH_SMOOTH_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 
@@ -32,9 +33,17 @@ Node_move_report smooth_nodes(Mesh& mesh, const Category_runs& runs, const Named
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters smooth reads (doc/named_parameters.md).
+struct Smooth_reads : Reads<internal_np::node_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t, internal_np::iteration_control_t,
+            internal_np::temperature_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report smooth(Mesh& mesh, const Category_runs& runs,
                         const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Smooth_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   return internal::smooth_nodes(mesh, runs, np, false);
 }

@@ -13,14 +13,22 @@
 #ifndef PHASEMESH_SNAP_ANNEAL_H
 #define PHASEMESH_SNAP_ANNEAL_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/snap_nodes.h>
 
 namespace phasemesh {
 
+namespace internal {
+/// The named parameters snap_anneal reads (doc/named_parameters.md).
+struct Snap_anneal_reads : Reads<internal_np::node_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t, internal_np::iteration_control_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report snap_anneal(Mesh& mesh, const Category_runs& runs,
                              const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Snap_anneal_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   return internal::run_node_mover("snap_anneal", mesh, runs, np, false, [](auto& mover, internal::Random&, const auto&) {
     return [&mover](auto v) {

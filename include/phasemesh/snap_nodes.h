@@ -21,6 +21,7 @@
 #ifndef PHASEMESH_SNAP_NODES_H
 #define PHASEMESH_SNAP_NODES_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/node_mover.h>
 #include <phasemesh/transition_points.h>
@@ -51,9 +52,16 @@ std::vector<typename Mover::Point> snap_candidates(Mover& mover, typename Mover:
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters snap_nodes reads (doc/named_parameters.md).
+struct Snap_nodes_reads : Reads<internal_np::node_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Node_move_report snap_nodes(Mesh& mesh, const Category_runs& runs,
                             const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Snap_nodes_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using Vertex = typename Mesh::Vertex_index;

@@ -22,6 +22,7 @@
 #ifndef PHASEMESH_SPLIT_QUADS_H
 #define PHASEMESH_SPLIT_QUADS_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/acceptance_criteria.h>
 #include <phasemesh/element_targets.h>
@@ -95,9 +96,16 @@ Topology_parameters topology_parameters(const NamedParameters& np) {
 
 } // namespace internal
 
+namespace internal {
+/// The named parameters split_quads reads (doc/named_parameters.md).
+struct Split_quads_reads : Reads<internal_np::element_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t, internal_np::split_method_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
                             const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Split_quads_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using parameters::choose_parameter;
   using parameters::get_parameter;

@@ -22,6 +22,7 @@
 #ifndef PHASEMESH_SWAP_EDGES_H
 #define PHASEMESH_SWAP_EDGES_H
 
+#include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/internal/topology_change.h>
 
@@ -29,9 +30,16 @@
 
 namespace phasemesh {
 
+namespace internal {
+/// The named parameters swap_edges reads (doc/named_parameters.md).
+struct Swap_edges_reads : Reads<internal_np::element_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
+            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t> {};
+} // namespace internal
+
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>
 Topology_report swap_edges(Mesh& mesh, const Category_runs& runs,
                            const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Swap_edges_reads>(np);
   internal::Rollback<Mesh> rollback(mesh); // the strong guarantee
   using Kernel = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel;
   using FT = typename Kernel::FT;
