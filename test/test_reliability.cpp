@@ -105,7 +105,7 @@ std::string random_step(Mesh& mesh, const Category_runs& runs, Rng& rng) {
   case 5: {
     const auto method = pick(rng, 2) ? phasemesh::Split_method::geographic : phasemesh::Split_method::trial_and_error;
     d << "split_quads method " << int(method);
-    phasemesh::split_quads(mesh, runs, params::split_method(method).acceptance_criterion(random_criterion(rng)).random_seed(seed));
+    phasemesh::split_quads(mesh, runs, params::split_method(method).acceptance_criterion(random_criterion(rng)));
     break;
   }
   case 6: d << "merge_triangles"; phasemesh::merge_triangles(mesh, runs, params::acceptance_criterion(random_criterion(rng)).random_seed(seed)); break;

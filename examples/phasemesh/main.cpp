@@ -644,10 +644,12 @@ struct Topology_command {
     Skeleton_input in = Skeleton_input::read(skeleton, image);
     const phasemesh::Category_runs runs(in.image);
     namespace np = phasemesh::parameters;
-    const auto parameters = np::element_targets(t).acceptance_criterion(c).random_seed(seed);
+    // (split-quads visits the quads in order: it takes no seed)
+    const auto common = np::element_targets(t).acceptance_criterion(c);
+    const auto parameters = common.random_seed(seed);
     const auto start = std::chrono::steady_clock::now();
     switch (which) {
-    case Which::split_quads: phasemesh::split_quads(in.mesh, runs, parameters.split_method(m)); break;
+    case Which::split_quads: phasemesh::split_quads(in.mesh, runs, common.split_method(m)); break;
     case Which::merge_triangles: phasemesh::merge_triangles(in.mesh, runs, parameters); break;
     case Which::swap_edges: phasemesh::swap_edges(in.mesh, runs, parameters); break;
     case Which::rationalize: {

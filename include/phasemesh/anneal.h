@@ -13,11 +13,11 @@
 // acceptance and energy-reduction rates, never more than the cap.
 //
 // Named parameters: node_targets (Node_targets::all_nodes()),
-// acceptance_criterion (Acceptance_criterion::average_energy(0.3)),
-// temperature (0), delta (1.0 pixel; at most anneal_max_delta: the image's
+// acceptance_criterion (Acceptance_criterion::average_energy(0.3)), alpha
+// (the criterion's alpha, when given), temperature (0), delta (1.0 pixel; at most anneal_max_delta: the image's
 // larger side in pixels, or 1000), iteration_control
 // (Iteration_control::fixed(5)), random_seed (0: the same seed gives the same
-// mesh), geom_traits. Writes f:homogeneity, f:category and f:shape_energy.
+// mesh), visitor (a Modifier_visitor), geom_traits. Writes f:homogeneity, f:category and f:shape_energy.
 // Throws Invalid_parameter (the mesh untouched) for parameters out of range.
 #ifndef PHASEMESH_ANNEAL_H
 #define PHASEMESH_ANNEAL_H

@@ -12,7 +12,7 @@
 // next pass. It stops when nothing is illegal or a pass moves nothing;
 // `remaining` says how many illegal elements are left (OOF2 warns "Could not
 // remove all illegal elements!"). The only modifier meant for an illegal
-// skeleton. Named parameters: random_seed, geom_traits.
+// skeleton. Named parameters: random_seed, visitor, geom_traits.
 #ifndef PHASEMESH_FIX_ILLEGAL_ELEMENTS_H
 #define PHASEMESH_FIX_ILLEGAL_ELEMENTS_H
 

@@ -10,7 +10,7 @@
 // node1, the triangle's own opposite node) must be legal, i.e. strictly
 // convex. The acceptance criterion picks one (deltaE = E of the quad - mean E
 // of the two triangles) or none. Named parameters: element_targets,
-// acceptance_criterion, alpha, random_seed, geom_traits.
+// acceptance_criterion, alpha, random_seed, visitor, geom_traits.
 #ifndef PHASEMESH_MERGE_TRIANGLES_H
 #define PHASEMESH_MERGE_TRIANGLES_H
 

@@ -40,7 +40,7 @@
 //
 // Named parameters: element_targets (all), acceptance_criterion
 // (average_energy(0.3)), alpha, rationalizers (Rationalizers(): all three
-// with OOF2's defaults, 1 iteration), random_seed, geom_traits.
+// with OOF2's defaults, 1 iteration), random_seed, visitor, geom_traits.
 #ifndef PHASEMESH_RATIONALIZE_H
 #define PHASEMESH_RATIONALIZE_H
 

@@ -39,6 +39,7 @@
 // - minlength: double, in pixels, default 2.0 (OOF2's); 0 marks every segment;
 // - rule_set: Refinement_rule_set::quick (default) or large;
 // - alpha: double in [0, 1], default 0.3 (OOF2's GUI default);
+// - visitor: a Modifier_visitor (default: none);
 // - geom_traits.
 // Throws Invalid_parameter (the mesh untouched) for alpha outside [0, 1], a
 // negative or non-finite minlength, a homogeneity threshold outside (0, 1]

@@ -7,7 +7,9 @@
 // Like Anneal (phasemesh/anneal.h), but the trial position is the plain
 // average of the nodes that share a segment with the node (not a quad's
 // diagonal node), with the node's fixed coordinates kept. Same named
-// parameters, without delta; OOF2's Auto smooths with alpha 0.3.
+// parameters as anneal (node_targets, acceptance_criterion, alpha,
+// temperature, iteration_control, random_seed, visitor, geom_traits), without
+// delta; OOF2's Auto smooths with alpha 0.3.
 #ifndef PHASEMESH_SMOOTH_H
 #define PHASEMESH_SMOOTH_H
 

@@ -8,8 +8,8 @@
 // segment at it: the move to the transition point on that segment nearest the
 // node, if the move keeps its fixed coordinates. The acceptance criterion
 // picks the best (or none). Like OOF2 2.1, the temperature is accepted and
-// not used. Named parameters: node_targets, acceptance_criterion,
-// iteration_control (fixed 5), random_seed, geom_traits.
+// not used. Named parameters: node_targets, acceptance_criterion, alpha,
+// iteration_control (fixed 5), random_seed, visitor, geom_traits.
 #ifndef PHASEMESH_SNAP_ANNEAL_H
 #define PHASEMESH_SNAP_ANNEAL_H
 

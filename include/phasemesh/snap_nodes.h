@@ -15,8 +15,8 @@
 // a target too. The acceptance criterion picks one (or none); a moved node's
 // candidates are found anew. Every segment is handled once, so the walk ends.
 //
-// Named parameters: node_targets, acceptance_criterion, random_seed,
-// geom_traits (as for anneal). Writes f:homogeneity, f:category,
+// Named parameters: node_targets, acceptance_criterion, alpha, random_seed,
+// visitor, geom_traits (as for anneal). Writes f:homogeneity, f:category,
 // f:shape_energy.
 #ifndef PHASEMESH_SNAP_NODES_H
 #define PHASEMESH_SNAP_NODES_H

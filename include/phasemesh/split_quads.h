@@ -18,7 +18,8 @@
 // - Split_method::trial_and_error: both diagonals are candidates.
 // Named parameters: element_targets (Element_targets::all_elements()),
 // acceptance_criterion (average_energy(0.3)), alpha, split_method,
-// geom_traits. Writes f:homogeneity, f:category, f:shape_energy.
+// visitor, geom_traits (not random_seed: the quads are visited in order).
+// Writes f:homogeneity, f:category, f:shape_energy.
 #ifndef PHASEMESH_SPLIT_QUADS_H
 #define PHASEMESH_SPLIT_QUADS_H
 
@@ -99,7 +100,7 @@ Topology_parameters topology_parameters(const NamedParameters& np) {
 namespace internal {
 /// The named parameters split_quads reads (doc/named_parameters.md).
 struct Split_quads_reads : Reads<internal_np::element_targets_t, internal_np::acceptance_criterion_t, internal_np::alpha_t,
-            CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t, internal_np::split_method_t> {};
+            CGAL::internal_np::visitor_t, internal_np::split_method_t> {};
 } // namespace internal
 
 template <class Mesh, class NamedParameters = parameters::Default_named_parameters>

@@ -18,7 +18,7 @@
 // The acceptance criterion picks one change among all of the element's
 // candidates (deltaE = mean E after - mean E of the two before), or none.
 // Named parameters: element_targets, acceptance_criterion, alpha,
-// random_seed, geom_traits.
+// random_seed, visitor, geom_traits.
 #ifndef PHASEMESH_SWAP_EDGES_H
 #define PHASEMESH_SWAP_EDGES_H
 
