@@ -87,6 +87,20 @@ printf '0 5\n9\n' > "$work/selected.txt"
 out=$("$tool" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/skeletons/modbase.json" --targets "selected:$work/selected.txt" --rules large -o "$work/sel.json")
 if [[ $out == *'"illegal":0'* ]] && "$python" -c "import json,sys; assert len(json.load(open(sys.argv[1]))['elements']) > 64" "$work/sel.json"; then ok; else bad "refine selected: $out"; fi
 
+# groups (issue 21): refine --targets group:NAME on periodic modgroups is OOF2's
+# refine_3, and writes the groups back (the children in their parent's group:
+# 368 elements); node movers take a node group; an unknown group is refused
+out=$("$tool" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/periodic/modgroups.json" --targets group:elementgroup --minlength 0 --alpha 0.5 -o "$work/r3.json")
+if same_geometry "$work/r3.json" "$ref/periodic/refine_3.json" && "$python" -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['element_groups']['elementgroup']) == 368 and len(d['node_groups']['nodegroup']) == 85, d.keys()" "$work/r3.json"; then ok; else bad "refine group:elementgroup = refine_3: $out"; fi
+out=$("$tool" anneal --image "$data/small_categories.pgm" --labels --skeleton "$ref/periodic/modgroups.json" --targets group:nodegroup --seed 3 -o "$work/ag.json")
+if "$python" -c "
+import json,sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+group = set(b['node_groups']['nodegroup'])
+moved = [k for k, (p, q) in enumerate(zip(a['nodes'], b['nodes'])) if p != q]
+assert moved and all(k in group for k in moved), moved
+" "$work/ag.json" "$ref/periodic/modgroups.json"; then ok; else bad "anneal group:nodegroup moves only the group's nodes: $out"; fi
+
 # node movers on OOF2's inputs with OOF2's parameters
 L="--image $data/small_categories.pgm --labels"
 out=$("$tool" anneal $L --skeleton "$ref/skeletons/modbase.json" --alpha 0.6 --delta 1 --iterations 5 --seed 4 -o "$work/an.json")
@@ -331,6 +345,7 @@ refuse "zero elements" grid "$data/small.ppm" --nx 0 --ny 2 -o "$o"
 refuse "negative elements" grid "$data/small.ppm" --nx -3 --ny 2 -o "$o"
 refuse "non-numeric elements" grid "$data/small.ppm" --nx abc --ny 2 -o "$o"
 refuse "too many elements" grid "$data/small.ppm" --nx 100000 --ny 100000 -o "$o"
+refuse "unknown element group" refine --image "$data/small_categories.pgm" --labels --skeleton "$ref/periodic/modgroups.json" --targets group:nosuch -o "$o"
 refuse "unknown periodicity" grid "$data/small.ppm" --nx 2 --ny 2 --periodic z -o "$o"
 refuse "zero size" grid "$data/small.ppm" --nx 2 --ny 2 --size 0 5 -o "$o"
 refuse "negative size" grid "$data/small.ppm" --nx 2 --ny 2 --size -1 5 -o "$o"

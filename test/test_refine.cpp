@@ -7,6 +7,7 @@
 #include <phasemesh/category_runs.h>
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
 #include <phasemesh/is_valid_skeleton.h>
@@ -128,9 +129,15 @@ TEMPLATE_TEST_CASE("periodic Refine reproduces OOF2's periodic reference skeleto
   const nlohmann::json modgroups = read_json(path("modgroups"));
   Mesh mesh;
   phasemesh::read_skeleton_json(path("modgroups"), mesh);
+  // the reader's groups are the file's (phasemesh/groups.h)
+  std::vector<std::size_t> group;
+  for (auto f : phasemesh::element_group(mesh, "elementgroup")) group.push_back(std::size_t(f));
+  std::vector<std::size_t> file_group = modgroups["element_groups"]["elementgroup"].get<std::vector<std::size_t>>();
+  std::sort(file_group.begin(), file_group.end());
+  CHECK(group == file_group);
+  CHECK(phasemesh::node_group(mesh, "nodegroup").size() == 85);
   phasemesh::refine(mesh, runs,
-                    params::refinement_targets(Refinement_targets::selected_elements(
-                                                   modgroups["element_groups"]["elementgroup"].get<std::vector<std::size_t>>()))
+                    params::refinement_targets(Refinement_targets::selected_elements(group))
                         .divider(Refinement_divider::bisection)
                         .minlength(0.0)
                         .alpha(0.5));
@@ -140,6 +147,31 @@ TEMPLATE_TEST_CASE("periodic Refine reproduces OOF2's periodic reference skeleto
   CHECK(phasemesh::number_of_faces_of_degree(mesh, 4) == 199);
   const nlohmann::json refine_3 = read_json(path("refine_3"));
   CHECK(element_keys(mesh) == element_keys(refine_3));
+  // OOF2's groups after Refine: each child in its parent's element groups
+  // (368 elements), the node group its old nodes (85, no new node)
+  std::multiset<Element_key> ours, theirs;
+  for (auto f : phasemesh::element_group(mesh, "elementgroup")) {
+    std::vector<std::pair<double, double>> corners;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      corners.push_back({CGAL::to_double(mesh.point(v).x()), CGAL::to_double(mesh.point(v).y())});
+    ours.insert(element_key(corners));
+  }
+  for (const auto& e : refine_3["element_groups"]["elementgroup"]) {
+    std::vector<std::pair<double, double>> corners;
+    for (const auto& id : refine_3["elements"][e.get<std::size_t>()])
+      corners.push_back({refine_3["nodes"][id.get<std::size_t>()][0].get<double>(),
+                         refine_3["nodes"][id.get<std::size_t>()][1].get<double>()});
+    theirs.insert(element_key(corners));
+  }
+  CHECK(ours.size() == 368);
+  CHECK(ours == theirs);
+  std::set<std::pair<double, double>> our_nodes, their_nodes;
+  for (auto v : phasemesh::node_group(mesh, "nodegroup"))
+    our_nodes.insert({CGAL::to_double(mesh.point(v).x()), CGAL::to_double(mesh.point(v).y())});
+  for (const auto& id : refine_3["node_groups"]["nodegroup"])
+    their_nodes.insert({refine_3["nodes"][id.get<std::size_t>()][0].get<double>(),
+                        refine_3["nodes"][id.get<std::size_t>()][1].get<double>()});
+  CHECK(our_nodes == their_nodes);
 }
 
 TEMPLATE_TEST_CASE("the other refinements match OOF2's node and element counts", "[refine][oof2]",

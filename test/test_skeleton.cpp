@@ -4,6 +4,7 @@
 #include "test_support.h"
 
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/io/fe_mesh.h>
 #include <phasemesh/io/read_image.h>
 #include <phasemesh/io/skeleton_json.h>
@@ -738,4 +739,51 @@ TEMPLATE_TEST_CASE("broken periodic skeletons are found and refused", "[json][pe
   nlohmann::json unmatched = file;
   unmatched["nodes"][18] = {0.0, 5.5}; // node 18, (0, 5), slides along the left side, off its partner
   refused(unmatched, "has no partner on the right side");
+}
+
+TEST_CASE("the JSON reader and writer keep OOF2's node and element groups", "[groups][io]") {
+  // modgroups has a node group of 85 nodes and an element group of 92
+  // elements (phasemesh/groups.h); they are written back as they were read.
+  using Mesh = phasemesh::Skeleton<Epick>;
+  const nlohmann::json file = read_json(periodic_reference("modgroups"));
+  Mesh mesh;
+  const phasemesh::Skeleton_file_info info = phasemesh::read_skeleton_json(periodic_reference("modgroups"), mesh);
+  CHECK(phasemesh::node_group_names(mesh) == std::vector<std::string>{"nodegroup"});
+  CHECK(phasemesh::element_group_names(mesh) == std::vector<std::string>{"elementgroup"});
+  std::vector<std::size_t> nodes, elements;
+  for (auto v : phasemesh::node_group(mesh, "nodegroup")) nodes.push_back(std::size_t(v));
+  for (auto f : phasemesh::element_group(mesh, "elementgroup")) elements.push_back(std::size_t(f));
+  // (the members in ascending order: OOF2's file lists them in its own)
+  auto sorted = [](std::vector<std::size_t> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const auto file_nodes = sorted(file["node_groups"]["nodegroup"].get<std::vector<std::size_t>>());
+  const auto file_elements = sorted(file["element_groups"]["elementgroup"].get<std::vector<std::size_t>>());
+  CHECK(nodes == file_nodes);
+  CHECK(elements == file_elements);
+  std::ostringstream out;
+  phasemesh::write_skeleton_json(out, mesh, info.domain);
+  const nlohmann::json written = nlohmann::json::parse(out.str());
+  CHECK(written["node_groups"]["nodegroup"].get<std::vector<std::size_t>>() == file_nodes);
+  CHECK(written["element_groups"]["elementgroup"].get<std::vector<std::size_t>>() == file_elements);
+  CHECK(written["node_groups"].size() == 1);
+  CHECK(written["element_groups"].size() == 1);
+  Mesh plain; // a mesh without groups writes none
+  phasemesh::make_grid_skeleton(plain, info.domain, 2, 2);
+  std::ostringstream none;
+  phasemesh::write_skeleton_json(none, plain, info.domain);
+  CHECK(!nlohmann::json::parse(none.str()).contains("node_groups"));
+  // a member that is not a node, a group that is not a list: refused, the mesh untouched
+  for (const char* bad : {R"({"nodegroup": [0, 999]})", R"({"nodegroup": 3})", R"([1, 2])"}) {
+    for (const char* key : {"node_groups", "element_groups"}) {
+      nlohmann::json broken = file;
+      broken[key] = nlohmann::json::parse(bad);
+      std::istringstream in(broken.dump());
+      Mesh kept = mesh;
+      CHECK_THROWS_AS(phasemesh::read_skeleton_json(in, kept), phasemesh::Format_error);
+      CHECK(kept.number_of_faces() == mesh.number_of_faces());
+      CHECK(phasemesh::element_group(kept, "elementgroup").size() == 92);
+    }
+  }
 }

@@ -8,6 +8,7 @@
 #include <phasemesh/category_areas.h>
 #include <phasemesh/energy.h>
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/is_valid_skeleton.h>
 #include <phasemesh/legality.h>
@@ -21,6 +22,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <map>
 #include <optional>
 
 using namespace phasemesh_test;
@@ -330,4 +332,97 @@ TEMPLATE_TEST_CASE("rationalize leaves the elements a change makes to the next p
   CHECK(second.accepted == 1);
   CHECK_FALSE(element_with(10, 10, 20, 11));
   CHECK(phasemesh::check_skeleton(mesh, runs.domain()).valid());
+}
+
+namespace {
+/// A polygon's corners from its smallest one (the same element, whatever
+/// corner a mesh starts it at).
+std::vector<std::pair<double, double>> element_key_order(std::vector<std::pair<double, double>> p) {
+  std::rotate(p.begin(), std::min_element(p.begin(), p.end()), p.end());
+  return p;
+}
+} // namespace
+
+// OOF2's groups through the topology modifiers (phasemesh/groups.h): an
+// element they make is in the groups that held every element it replaced.
+// Merge Triangles' quads cover two old triangles each, Split Quads' halves
+// one old quad: the old elements under a new one are found by points near
+// its corners, and its membership must be that of all of them; an element
+// left as it was keeps its own. Rationalize and Swap Edges keep the group
+// maps and a mesh the reader takes back with them.
+TEMPLATE_TEST_CASE("topology modifiers keep OOF2's element groups", "[groups][topology]", PHASEMESH_TEST_KERNELS) {
+  using Mesh = phasemesh::Skeleton<TestType>;
+  const phasemesh::Category_runs runs(small_label_image(20));
+  Mesh start;
+  phasemesh::read_skeleton_json(test_data("oof2-reference/periodic/modgroups.json"), start);
+  REQUIRE(phasemesh::element_group(start, "elementgroup").size() == 92);
+  using Polygon = std::vector<std::pair<double, double>>;
+  auto polygon = [](const Mesh& m, typename Mesh::Face_index f) {
+    Polygon p;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m))
+      p.push_back({CGAL::to_double(m.point(v).x()), CGAL::to_double(m.point(v).y())});
+    return p;
+  };
+  auto inside = [](const Polygon& p, double x, double y) { // a convex counter-clockwise polygon
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const auto& a = p[k];
+      const auto& b = p[(k + 1) % p.size()];
+      if ((b.first - a.first) * (y - a.second) - (b.second - a.second) * (x - a.first) <= 0) return false;
+    }
+    return true;
+  };
+  auto check_rule = [&](const Mesh& before, const Mesh& after) {
+    const auto in_before = phasemesh::element_group_map(const_cast<Mesh&>(before), "elementgroup");
+    const auto in_after = phasemesh::element_group_map(const_cast<Mesh&>(after), "elementgroup");
+    std::map<Polygon, bool> old;
+    for (auto f : before.faces()) old[element_key_order(polygon(before, f))] = get(in_before, f);
+    std::size_t problems = 0;
+    for (auto f : after.faces()) {
+      const Polygon p = polygon(after, f);
+      const auto same = old.find(element_key_order(p));
+      if (same != old.end()) {
+        problems += same->second != get(in_after, f);
+        continue;
+      }
+      double cx = 0, cy = 0;
+      for (const auto& c : p) cx += c.first / double(p.size()), cy += c.second / double(p.size());
+      bool all = true;
+      std::size_t parents = 0;
+      for (const auto& c : p) {
+        const double x = c.first + 0.1 * (cx - c.first), y = c.second + 0.1 * (cy - c.second);
+        for (auto g : before.faces())
+          if (inside(polygon(before, g), x, y)) {
+            all = all && get(in_before, g);
+            ++parents;
+          }
+      }
+      problems += parents == 0 || all != get(in_after, f);
+    }
+    return problems;
+  };
+  for (unsigned seed : {1u, 2u, 3u}) {
+    INFO("seed " << seed);
+    Mesh merged = start;
+    phasemesh::merge_triangles(merged, runs, params::random_seed(seed));
+    CHECK(merged.number_of_faces() < start.number_of_faces());
+    CHECK(check_rule(start, merged) == 0);
+    Mesh split = merged;
+    phasemesh::split_quads(split, runs);
+    CHECK(check_rule(merged, split) == 0);
+    for (int k = 0; k < 2; ++k) {
+      Mesh m = start;
+      if (k == 0) phasemesh::swap_edges(m, runs, params::random_seed(seed));
+      else phasemesh::rationalize(m, runs, params::random_seed(seed).rationalizers(oof2_test_rationalizers()));
+      const std::size_t members = phasemesh::element_group(m, "elementgroup").size();
+      CHECK(members > 0);
+      CHECK(members <= m.number_of_faces());
+      CHECK(phasemesh::node_group(m, "nodegroup").size() <= 85);
+      std::ostringstream out;
+      phasemesh::write_skeleton_json(out, m, runs.domain());
+      std::istringstream in(out.str());
+      Mesh back;
+      phasemesh::read_skeleton_json(in, back);
+      CHECK(phasemesh::element_group(back, "elementgroup").size() == members);
+    }
+  }
 }

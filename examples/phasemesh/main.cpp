@@ -12,6 +12,7 @@
 
 #include <phasemesh/auto_skeleton.h>
 #include <phasemesh/grid_skeleton.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/mesh_image.h>
 #include <phasemesh/anneal.h>
 #include <phasemesh/fix_illegal_elements.h>
@@ -359,6 +360,24 @@ struct Stats_command {
   }
 };
 
+/// The indices of the node group (nodes) or element group `name` of `mesh`
+/// (--targets group:NAME; phasemesh/groups.h).
+inline std::vector<std::size_t> group_indices(const Mesh& mesh, const std::string& name, bool nodes) {
+  const std::vector<std::string> names = nodes ? phasemesh::node_group_names(mesh) : phasemesh::element_group_names(mesh);
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw phasemesh::Invalid_parameter(std::string("the skeleton has no ") + (nodes ? "node" : "element") + " group '" +
+                                       name + "' (" + (known.empty() ? "it has none" : "it has " + known) + ")");
+  }
+  std::vector<std::size_t> ids;
+  if (nodes)
+    for (auto v : phasemesh::node_group(mesh, name)) ids.push_back(std::size_t(v));
+  else
+    for (auto f : phasemesh::element_group(mesh, name)) ids.push_back(std::size_t(f));
+  return ids;
+}
+
 /// Reads whitespace-separated indices from a file (selections).
 inline std::vector<std::size_t> read_indices(const std::string& path) {
   const std::vector<unsigned char> bytes = phasemesh::internal::read_file_bytes(path);
@@ -395,7 +414,8 @@ struct Refine_command {
     c->add_option("--skeleton", skeleton, "skeleton to refine (.json); it gives the physical size")->required();
     c->add_option("--targets", targets,
                   "heterogeneous:T (H < T, default 0.9), all, badly-shaped:T (aspect ratio > T), "
-                  "heterogeneous-segments:T, or selected:FILE (element indices)");
+                  "heterogeneous-segments:T, selected:FILE (element indices) or group:NAME (an element group "
+                  "of the skeleton)");
     if (!snap)
       c->add_option("--divider", divider, "bisection (default), trisection or transition-points");
     c->add_option("--minlength", minlength, "in pixels: shorter segments are not divided (default 2.0)");
@@ -419,7 +439,7 @@ struct Refine_command {
     return value;
   }
 
-  phasemesh::Refinement_targets parse_targets() const {
+  phasemesh::Refinement_targets parse_targets(const Mesh& mesh) const {
     const std::size_t colon = targets.find(':');
     const std::string kind = targets.substr(0, colon);
     const std::string argument = colon == std::string::npos ? "" : targets.substr(colon + 1);
@@ -430,15 +450,15 @@ struct Refine_command {
     if (kind == "heterogeneous-segments")
       return T::heterogeneous_segments(colon == std::string::npos ? 0.9 : threshold_of(argument, kind));
     if (kind == "selected" && !argument.empty()) return T::selected_elements(read_indices(argument));
+    if (kind == "group" && !argument.empty()) return T::selected_elements(group_indices(mesh, argument, false));
     throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
                                        "': use heterogeneous:T, all, badly-shaped:T, "
-                                       "heterogeneous-segments:T or selected:FILE");
+                                       "heterogeneous-segments:T, selected:FILE or group:NAME");
   }
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
     outputs.check({image.path, skeleton, selection_file(targets)});
-    const phasemesh::Refinement_targets target = parse_targets();
     phasemesh::Refinement_divider d = phasemesh::Refinement_divider::transition_points;
     if (!snap) {
       if (divider == "bisection") d = phasemesh::Refinement_divider::bisection;
@@ -451,6 +471,7 @@ struct Refine_command {
     if (rules == "large") r = phasemesh::Refinement_rule_set::large;
     else if (rules != "quick") throw phasemesh::Invalid_parameter("unknown --rules '" + rules + "': use quick or large");
     Skeleton_input in = Skeleton_input::read(skeleton, image);
+    const phasemesh::Refinement_targets target = parse_targets(in.mesh);
     const phasemesh::Category_runs runs(in.image);
     namespace np = phasemesh::parameters;
     const auto start = std::chrono::steady_clock::now();
@@ -509,8 +530,9 @@ struct Node_mover_command {
       c->add_option("--iterations", iterations, "number of solves (default 1)");
     } else if (w != Which::fix_illegal) {
       c->add_option("--targets", targets,
-                    "all (default), non-boundary, heterogeneous:T, selected-nodes:FILE or "
-                    "selected-elements:FILE (indices)");
+                    "all (default), non-boundary, heterogeneous:T, selected-nodes:FILE, "
+                    "selected-elements:FILE (indices), group:NAME (a node group of the skeleton) or "
+                    "element-group:NAME (the nodes of an element group)");
       c->add_option("--criterion", criterion,
                     "average-energy (default), unconditional, limited-average-energy or limited-unconditional");
     }
@@ -527,7 +549,7 @@ struct Node_mover_command {
     c->callback([this] { run(); });
   }
 
-  phasemesh::Node_targets parse_targets() const {
+  phasemesh::Node_targets parse_targets(const Mesh& mesh) const {
     const std::size_t colon = targets.find(':');
     const std::string kind = targets.substr(0, colon), argument = colon == std::string::npos ? "" : targets.substr(colon + 1);
     using T = phasemesh::Node_targets;
@@ -537,18 +559,20 @@ struct Node_mover_command {
       return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : Refine_command::threshold_of(argument, kind));
     if (kind == "selected-nodes" && !argument.empty()) return T::selected_nodes(read_indices(argument));
     if (kind == "selected-elements" && !argument.empty()) return T::selected_elements(read_indices(argument));
+    if (kind == "group" && !argument.empty()) return T::selected_nodes(group_indices(mesh, argument, true));
+    if (kind == "element-group" && !argument.empty()) return T::selected_elements(group_indices(mesh, argument, false));
     throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
-                                       "': use all, non-boundary, heterogeneous:T, selected-nodes:FILE or "
-                                       "selected-elements:FILE");
+                                       "': use all, non-boundary, heterogeneous:T, selected-nodes:FILE, "
+                                       "selected-elements:FILE, group:NAME or element-group:NAME");
   }
 
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
     outputs.check({image.path, skeleton, selection_file(targets)});
-    const phasemesh::Node_targets t = which == Which::relax ? phasemesh::Node_targets::all_nodes() : parse_targets();
     const phasemesh::Acceptance_criterion c = parse_acceptance_criterion(criterion, alpha);
     Skeleton_input in = Skeleton_input::read(skeleton, image);
+    const phasemesh::Node_targets t = which == Which::relax ? phasemesh::Node_targets::all_nodes() : parse_targets(in.mesh);
     const phasemesh::Category_runs runs(in.image);
     namespace np = phasemesh::parameters;
     // each mover gets the names it reads (another name does not compile)
@@ -596,7 +620,9 @@ struct Topology_command {
     auto* c = app.add_subcommand(names[int(w)], help[int(w)]);
     image.add_to(*c, false, false);
     c->add_option("--skeleton", skeleton, "skeleton (.json); it gives the physical size")->required();
-    c->add_option("--targets", targets, "all (default), heterogeneous:T, badly-shaped:T or selected:FILE");
+    c->add_option("--targets", targets,
+                  "all (default), heterogeneous:T, badly-shaped:T, selected:FILE or group:NAME (an element group of "
+                  "the skeleton)");
     c->add_option("--criterion", criterion,
                   "average-energy (default), unconditional, limited-average-energy or limited-unconditional");
     c->add_option("--alpha", alpha, "weight of homogeneity against shape in [0, 1] (default 0.3)");
@@ -618,7 +644,7 @@ struct Topology_command {
     c->callback([this] { run(); });
   }
 
-  phasemesh::Element_targets parse_targets() const {
+  phasemesh::Element_targets parse_targets(const Mesh& mesh) const {
     const std::size_t colon = targets.find(':');
     const std::string kind = targets.substr(0, colon), argument = colon == std::string::npos ? "" : targets.substr(colon + 1);
     using T = phasemesh::Element_targets;
@@ -628,20 +654,21 @@ struct Topology_command {
     if (kind == "badly-shaped")
       return T::badly_shaped_elements(colon == std::string::npos ? 0.4 : Refine_command::threshold_of(argument, kind));
     if (kind == "selected" && !argument.empty()) return T::selected_elements(read_indices(argument));
+    if (kind == "group" && !argument.empty()) return T::selected_elements(group_indices(mesh, argument, false));
     throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
-                                       "': use all, heterogeneous:T, badly-shaped:T or selected:FILE");
+                                       "': use all, heterogeneous:T, badly-shaped:T, selected:FILE or group:NAME");
   }
 
   void run() {
     const phasemesh::Svg_options svg = picture.svg();
     outputs.check({image.path, skeleton, selection_file(targets)});
-    const phasemesh::Element_targets t = parse_targets();
     const phasemesh::Acceptance_criterion c = parse_acceptance_criterion(criterion, alpha);
     phasemesh::Split_method m = phasemesh::Split_method::geographic;
     if (method == "trial-and-error") m = phasemesh::Split_method::trial_and_error;
     else if (method != "geographic")
       throw phasemesh::Invalid_parameter("unknown --method '" + method + "': use geographic or trial-and-error");
     Skeleton_input in = Skeleton_input::read(skeleton, image);
+    const phasemesh::Element_targets t = parse_targets(in.mesh);
     const phasemesh::Category_runs runs(in.image);
     namespace np = phasemesh::parameters;
     // (split-quads visits the quads in order: it takes no seed)

@@ -23,6 +23,7 @@
 #ifndef PHASEMESH_SPLIT_QUADS_H
 #define PHASEMESH_SPLIT_QUADS_H
 
+#include <phasemesh/groups.h>
 #include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/rollback.h>
 #include <phasemesh/acceptance_criteria.h>
@@ -119,6 +120,7 @@ Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
   const Acceptance_criterion& criterion = p.criterion;
   const Split_method method = choose_parameter(get_parameter(np, internal_np::split_method), Split_method::geographic);
   internal::Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
+  const internal::Group_membership<Mesh> groups(mesh);
   auto visitor = internal::visitor_of(np);
   internal::unwrap_visitor(visitor).started("split_quads");
   Topology_report report;
@@ -190,9 +192,11 @@ Topology_report split_quads(Mesh& mesh, const Category_runs& runs,
     // split_face(a, b) joins target(a) and target(b).
     const Halfedge a = one_three ? h[1] : h[0];
     const Halfedge b = one_three ? h[3] : h[2];
+    const auto membership = groups.common(std::vector<Face>{f}); // the halves are in the quad's groups
     const Halfedge diagonal = CGAL::Euler::split_face(a, b, mesh);
     mover.forget(mesh.face(diagonal));
     mover.forget(mesh.face(mesh.opposite(diagonal)));
+    groups.give(std::vector<Face>{mesh.face(diagonal), mesh.face(mesh.opposite(diagonal))}, membership);
     ++report.accepted;
   }
   report.elements_after = mesh.number_of_faces();

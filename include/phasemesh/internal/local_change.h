@@ -14,6 +14,7 @@
 #define PHASEMESH_INTERNAL_LOCAL_CHANGE_H
 
 #include <phasemesh/acceptance_criteria.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/internal/node_mover.h>
 
 #include <CGAL/boost/graph/Euler_operations.h>
@@ -170,19 +171,27 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
   using Vertex = typename Mesh::Vertex_index;
   auto pinned = pinned_map(mesh);
   auto mobility = mobility_map(mesh);
+  // (the added faces are in the groups of every removed one; a remade node
+  // keeps its groups: phasemesh/groups.h)
+  const Group_membership<Mesh> groups(mesh);
+  using Membership = typename Group_membership<Mesh>::Membership;
   struct Node {
     typename Mesh::Point point;
     bool pinned;
     Mobility mobility;
+    Membership groups;
   };
   std::map<Vertex, Node> nodes;
   std::vector<Polygon_of<Vertex>> saved;
+  std::vector<Membership> saved_groups;
   for (Face f : c.remove) {
     append_face_vertices(mesh, f, saved);
-    for (Vertex v : saved.back()) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v)};
+    saved_groups.push_back(groups.common(std::vector<Face>{f}));
+    for (Vertex v : saved.back()) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v), groups.of(v)};
   }
+  const Membership common = groups.common(c.remove);
   for (const auto& polygon : c.add)
-    for (Vertex v : polygon) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v)};
+    for (Vertex v : polygon) nodes[v] = {mesh.point(v), get(pinned, v), get(mobility, v), groups.of(v)};
   for (Face f : c.remove) {
     mover.forget(f);
     CGAL::Euler::remove_face(mesh.halfedge(f), mesh);
@@ -195,6 +204,7 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
     const Vertex w = mesh.add_vertex(nodes[v].point);
     put(pinned, w, nodes[v].pinned);
     put(mobility, w, nodes[v].mobility);
+    groups.give(w, nodes[v].groups);
     remade[v] = w;
     return w;
   };
@@ -219,6 +229,7 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
     for (Face f : added) CGAL::Euler::remove_face(mesh.halfedge(f), mesh);
     std::vector<Face> restored;
     add_all(saved, restored);
+    for (std::size_t k = 0; k < restored.size(); ++k) groups.give(std::vector<Face>{restored[k]}, saved_groups[k]);
     for (Face f : restored) mover.forget(f);
     return std::nullopt;
   }
@@ -231,6 +242,7 @@ std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
     for (auto h : CGAL::halfedges_around_target(mesh.halfedge(w), mesh))
       if (!mesh.is_border(h)) mover.forget(mesh.face(h));
   }
+  groups.give(added, common);
   for (std::size_t k = 0; k < added.size(); ++k) {
     const Face f = added[k];
     if (measures && measures->size() == added.size() && mesh.target(mesh.halfedge(f)) == first_corner[k])

@@ -14,6 +14,7 @@
 
 #include <phasemesh/acceptance_criteria.h>
 #include <phasemesh/element_targets.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/internal/node_mover.h>
 #include <phasemesh/split_quads.h>
 
@@ -85,6 +86,9 @@ std::vector<typename Mesh::Face_index> apply_two_element_change(Mover& mover, Me
   const Face f = mesh.face(c.shared), g = mesh.face(mesh.opposite(c.shared));
   mover.forget(f);
   mover.forget(g);
+  // the new elements are in the groups of both (phasemesh/groups.h)
+  const Group_membership<Mesh> groups(mesh);
+  const auto common = groups.common(std::vector<Face>{f, g});
   const auto joined = CGAL::Euler::join_face(c.shared, mesh);
   const Face u = mesh.face(joined);
   std::vector<Face> made{u};
@@ -106,6 +110,7 @@ std::vector<typename Mesh::Face_index> apply_two_element_change(Mover& mover, Me
     for (auto h : CGAL::halfedges_around_target(mesh.halfedge(centre), mesh)) made.push_back(mesh.face(h));
   }
   for (Face m : made) mover.forget(m);
+  groups.give(made, common);
   return made;
 }
 

@@ -8,7 +8,8 @@
 //     "point_boundaries": {"bottomleft": [id], ...},
 //     "edge_boundaries": {"bottom": [[a, b], ...], ...},
 //     "periodicity": {"left_right": bool, "top_bottom": bool},  // if periodic
-//     "partners": [[a, b], ...], "partner_groups": [[a, b], ...] }
+//     "partners": [[a, b], ...], "partner_groups": [[a, b], ...],
+//     "node_groups": {"name": [ids], ...}, "element_groups": {"name": [ids], ...} }
 //
 // Reading (read_skeleton_json) replaces the content of the mesh and returns
 // the domain; node mobility follows from exact coordinates (x == 0 or W fixes
@@ -22,7 +23,9 @@
 // its partners are the nodes at matching positions, so "partners" (OOF2's
 // relation, pairs a < b) and "partner_groups" (the same relation as sets of
 // mutual partners), when present, must say exactly what the positions say;
-// a file whose periodic sides do not match is refused. Throws Format_error (the mesh untouched) for invalid JSON, a
+// a file whose periodic sides do not match is refused. "node_groups" and
+// "element_groups" (OOF2's groups, phasemesh/groups.h) become the mesh's
+// v:group:NAME and f:group:NAME maps, and are written back. Throws Format_error (the mesh untouched) for invalid JSON, a
 // missing or mistyped key, a non-positive or non-finite size, a node outside
 // the domain, an element that is not 3 or 4 distinct valid node ids, elements
 // that do not form a valid polygon mesh, or boundaries that differ from the
@@ -49,6 +52,7 @@
 
 #include <phasemesh/domain.h>
 #include <phasemesh/exceptions.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/internal/io/read_file.h>
 #include <phasemesh/internal/io/write_file.h>
 #include <phasemesh/is_valid_skeleton.h>
@@ -270,6 +274,24 @@ Skeleton_file_info read_skeleton_json(std::istream& in, Mesh& mesh,
     for (const auto& id : j["pinned"])
       put(pinned, vertex[internal::json_index(id, vertex.size(), "a pinned node")], true);
   }
+  // OOF2's groups (phasemesh/groups.h): a name and its members' indices.
+  auto read_groups_of = [&](const char* key, const char* what, std::size_t count, auto make_map, auto member) {
+    if (!j.contains(key)) return;
+    const auto& groups = j[key];
+    if (!groups.is_object()) throw Format_error(std::string("skeleton file: \"") + key + "\" is not an object");
+    for (const auto& [name, ids] : groups.items()) {
+      if (!ids.is_array())
+        throw Format_error(std::string("skeleton file: ") + what + " group \"" + name + "\" is not an array");
+      auto map = make_map(name);
+      for (const auto& id : ids)
+        put(map, member(internal::json_index(id, count, std::string("a member of ") + what + " group " + name)), true);
+    }
+  };
+  read_groups_of("node_groups", "node", vertex.size(), [&](const std::string& name) { return node_group_map(result, name); },
+                 [&](std::size_t k) { return vertex[k]; });
+  read_groups_of("element_groups", "element", result.number_of_faces(),
+                 [&](const std::string& name) { return element_group_map(result, name); },
+                 [&](std::size_t k) { return typename Mesh::Face_index(static_cast<typename Mesh::size_type>(k)); });
   assign_boundary_mobility(result, info.domain);
 
   // The boundaries of the file must be the ones the geometry gives.
@@ -442,6 +464,30 @@ void write_skeleton_json(std::ostream& out, const Mesh& mesh, const Domain& doma
         << nlohmann::ordered_json{{"left_right", periodic_in_x(periodic)}, {"top_bottom", periodic_in_y(periodic)}}.dump()
         << ",\"partners\":" << nlohmann::json(pairs).dump()
         << ",\"partner_groups\":" << nlohmann::json(internal::partner_groups(pairs)).dump();
+  }
+  // OOF2's groups, by name, each its members' indices in ascending order.
+  const std::vector<std::string> node_groups = node_group_names(mesh), element_groups = element_group_names(mesh);
+  if (!node_groups.empty()) {
+    nlohmann::ordered_json groups = nlohmann::ordered_json::object();
+    for (const std::string& name : node_groups) {
+      std::vector<std::size_t> ids;
+      for (Vertex v : node_group(mesh, name)) ids.push_back(index_of(v));
+      std::sort(ids.begin(), ids.end());
+      groups[name] = ids;
+    }
+    out << ",\"node_groups\":" << groups.dump();
+  }
+  if (!element_groups.empty()) {
+    std::vector<std::size_t> face_index(mesh.num_faces() + mesh.number_of_removed_faces(), 0);
+    std::size_t k = 0;
+    for (auto f : mesh.faces()) face_index[std::size_t(f)] = k++;
+    nlohmann::ordered_json groups = nlohmann::ordered_json::object();
+    for (const std::string& name : element_groups) {
+      std::vector<std::size_t> ids;
+      for (auto f : element_group(mesh, name)) ids.push_back(face_index[std::size_t(f)]);
+      groups[name] = ids;
+    }
+    out << ",\"element_groups\":" << groups.dump();
   }
   out << "}\n";
 }

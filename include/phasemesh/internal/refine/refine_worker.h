@@ -6,6 +6,7 @@
 #include <phasemesh/category_runs.h>
 #include <phasemesh/energy.h>
 #include <phasemesh/exceptions.h>
+#include <phasemesh/groups.h>
 #include <phasemesh/homogeneity.h>
 #include <phasemesh/internal/element_points.h>
 #include <phasemesh/internal/exact_number.h>
@@ -213,6 +214,7 @@ private:
                                std::to_string(elements_.size()) + " has " +
                                std::to_string(nodes.size()) + " sides");
       elements_.push_back(nodes);
+      old_faces_.push_back(f);
     }
     load_partners();
     homogeneity_.assign(elements_.size(), std::nullopt);
@@ -604,6 +606,7 @@ private:
     constexpr bool floating = std::is_floating_point<Exact_value_type<FT>>::value;
     const auto& rules = rule_set_ == Refinement_rule_set::large ? large_rule_set() : quick_rule_set();
     std::vector<std::vector<std::size_t>> children;
+    std::vector<std::size_t> parent; // the old element of each child
     std::vector<std::optional<Measured_homogeneity>> child_h;
     // measured[k]: child k's measure where it was taken (the chosen
     // candidate's trial, or marking for an element left as it was), for
@@ -698,6 +701,7 @@ private:
         else
           measured.push_back(std::nullopt);
         children.push_back(ids);
+        parent.push_back(e);
         child_h.push_back(homogeneous_parent ? homogeneity_[e] : std::nullopt);
       }
       if (candidate.children.size() > 1) ++report.elements_refined;
@@ -715,6 +719,19 @@ private:
     auto pinned = pinned_map(result);
     if (const auto old_pinned = find_property_map<typename Mesh::Vertex_index, bool>(mesh_, "v:pinned"))
       for (std::size_t k = 0; k < old_vertices_.size(); ++k) put(pinned, vertex[k], get(*old_pinned, old_vertices_[k]));
+    // The groups (phasemesh/groups.h): an old node keeps its own, a child
+    // element has its parent's, a new node has none.
+    for (const std::string& name : node_group_names(mesh_)) {
+      const auto from = node_group_map(mesh_, name);
+      const auto to = node_group_map(result, name);
+      for (std::size_t k = 0; k < old_vertices_.size(); ++k) put(to, vertex[k], get(from, old_vertices_[k]));
+    }
+    for (const std::string& name : element_group_names(mesh_)) {
+      const auto from = element_group_map(mesh_, name);
+      const auto to = element_group_map(result, name);
+      std::size_t k = 0;
+      for (auto f : result.faces()) put(to, f, get(from, old_faces_[parent[k++]]));
+    }
     assign_boundary_mobility(result, runs_.domain());
     // A homogeneous parent passes H = 1 and its category to its children.
     auto h_map = homogeneity_map(result);
@@ -762,6 +779,7 @@ private:
   double alpha_;
   std::vector<Point> points_;
   std::vector<typename Mesh::Vertex_index> old_vertices_;
+  std::vector<typename Mesh::Face_index> old_faces_; ///< by element index
   std::vector<std::vector<std::size_t>> elements_;
   std::vector<std::optional<Measured_homogeneity>> homogeneity_;
   Refine_handover* handover_ = nullptr;
