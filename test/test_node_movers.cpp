@@ -504,6 +504,13 @@ TEMPLATE_TEST_CASE("every modifier keeps a periodic skeleton's partners", "[peri
     REQUIRE(alone.valid());
     CHECK(phasemesh::periodicity(mesh) == phasemesh::Periodicity::xy);
     CHECK(phasemesh::partner_pairs(mesh, runs.domain()).size() == pairs_before.size());
+    if (name == "relax") { // the side nodes move with their images (tied unknowns), not only stay
+      std::size_t moved = 0;
+      for (auto v : mesh.vertices())
+        moved += phasemesh::internal::on_periodic_side(start.point(v), runs.domain(), phasemesh::Periodicity::xy) &&
+                 mesh.point(v) != start.point(v);
+      CHECK(moved >= 2);
+    }
     modify(chained); // and one after the other
     const phasemesh::Skeleton_check check = phasemesh::check_skeleton(chained, runs.domain());
     INFO(check.problem);

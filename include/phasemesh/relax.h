@@ -22,7 +22,9 @@
 //    words), elongated ones shorten along their long axis.
 // 3. Dirichlet conditions from the nodes' mobility: u_x = 0 on the left and
 //    right sides, u_y = 0 on the bottom and top (nodes slide along the sides,
-//    corners stay). The static problem K u = -sum_e int B^T offset is solved
+//    corners stay). On a periodic skeleton (phasemesh/periodicity.h) a side
+//    node and its image share their unknown along the side (OOF2's periodic
+//    conditions), so they move alike and stay partners. The static problem K u = -sum_e int B^T offset is solved
 //    by conjugate gradients with an incomplete Cholesky preconditioner,
 //    relative tolerance 1e-5, at most 1,000 iterations (OOF2: CG with ILU,
 //    the same numbers).
@@ -49,6 +51,7 @@
 #include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/node_mover.h>
 #include <phasemesh/internal/rollback.h>
+#include <phasemesh/periodicity.h>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
@@ -224,14 +227,25 @@ Relax_report relax(Mesh& mesh, const Category_runs& runs, const NamedParameters&
   const auto pinned = pinned_map(mesh);
   const auto mobility = mobility_map(mesh);
   const std::size_t vertex_slots = mesh.num_vertices() + mesh.number_of_removed_vertices();
-  // The unknowns: the coordinates a node's mobility lets move.
+  // The unknowns: the coordinates a node's mobility lets move. On a periodic
+  // skeleton (phasemesh/periodicity.h) a side node and its image share theirs
+  // (OOF2's periodic boundary conditions: the displacement along the side is
+  // the same on both sides, so the partners stay matched).
+  std::vector<Vertex> image(vertex_slots, Vertex());
+  for (const auto& [a, b] : partner_pairs(mesh, runs.domain()))
+    if (get(mobility, a) != Mobility::fixed && get(mobility, b) != Mobility::fixed) {
+      image[std::size_t(a)] = b;
+      image[std::size_t(b)] = a;
+    }
   std::vector<int> dof(2 * vertex_slots, -1);
   int unknowns = 0;
   for (Vertex v : mesh.vertices()) {
     const Mobility m = get(mobility, v);
-    if (mover.on_periodic_side(v)) continue; // it stays (phasemesh/periodicity.h)
-    if (can_move_x(m)) dof[2 * std::size_t(v)] = unknowns++;
-    if (can_move_y(m)) dof[2 * std::size_t(v) + 1] = unknowns++;
+    const Vertex u = image[std::size_t(v)];
+    const bool tied = u != Vertex() && std::size_t(u) < std::size_t(v); // its image has its unknowns already
+    for (int k = 0; k < 2; ++k)
+      if (k == 0 ? can_move_x(m) : can_move_y(m))
+        dof[2 * std::size_t(v) + std::size_t(k)] = tied ? dof[2 * std::size_t(u) + std::size_t(k)] : unknowns++;
   }
   while (!report.stopped_by_illegal && report.iterations < iterations && unknowns > 0) {
     std::vector<Eigen::Triplet<double>> entries;
