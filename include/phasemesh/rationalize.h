@@ -275,6 +275,7 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
   if (stored_homogeneity_current) mover.adopt_stored_homogeneity();
   internal::Random random(seed);
   internal::Rationalizer_worker<Mesh, decltype(mover)> worker(mesh, mover, rationalizers);
+  const internal::Group_membership<Mesh> groups(mesh); // kept by every change (phasemesh/groups.h)
   auto visitor = internal::visitor_of(np);
   internal::unwrap_visitor(visitor).started("rationalize");
   Topology_report report;
@@ -308,7 +309,7 @@ Topology_report rationalize_elements(Mesh& mesh, const Category_runs& runs, cons
         const auto choice = choose_change(criterion, changes);
         if (!choice) continue;
         const auto& chosen = candidates[*choice];
-        if (internal::apply_local_change(mover, mesh, chosen, &measures[*choice])) ++report.accepted;
+        if (internal::apply_local_change(mover, mesh, chosen, groups, &measures[*choice])) ++report.accepted;
       }
     }
     internal::unwrap_visitor(visitor).progress("rationalize", iteration + 1, rationalizers.iterations);

@@ -159,21 +159,20 @@ Trial_change evaluate_local_change(Mover& mover, const Mesh& mesh, const Local_c
 }
 
 /// Applies `c`; returns the added faces, or nothing (the mesh as it was,
-/// up to node indices) if the polygons do not fit. `measures`, if given, are
+/// up to node indices) if the polygons do not fit. The added faces are in the
+/// groups of every removed one, and a remade node keeps its own (`groups`:
+/// the mesh's, phasemesh/groups.h). `measures`, if given, are
 /// evaluate_local_change's measures of c.add: an added face whose corners
 /// start where its polygon does keeps its measure (the same corners in the
 /// same order give the same numbers); any other is measured when needed.
 template <class Mover, class Mesh>
 std::optional<std::vector<typename Mesh::Face_index>> apply_local_change(
-    Mover& mover, Mesh& mesh, const Local_change<Mesh>& c,
+    Mover& mover, Mesh& mesh, const Local_change<Mesh>& c, const Group_membership<Mesh>& groups,
     const std::vector<typename Mover::Measure>* measures = nullptr) {
   using Face = typename Mesh::Face_index;
   using Vertex = typename Mesh::Vertex_index;
   auto pinned = pinned_map(mesh);
   auto mobility = mobility_map(mesh);
-  // (the added faces are in the groups of every removed one; a remade node
-  // keeps its groups: phasemesh/groups.h)
-  const Group_membership<Mesh> groups(mesh);
   using Membership = typename Group_membership<Mesh>::Membership;
   struct Node {
     typename Mesh::Point point;

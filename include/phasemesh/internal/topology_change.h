@@ -79,15 +79,15 @@ typename Mesh::Halfedge_index halfedge_to(const Mesh& mesh, typename Mesh::Face_
   return Mesh::null_halfedge();
 }
 
-/// Applies `c`; returns the faces it made.
+/// Applies `c`; returns the faces it made, in the groups of both elements it
+/// replaced (`groups`: the mesh's, phasemesh/groups.h).
 template <class Mover, class Mesh>
-std::vector<typename Mesh::Face_index> apply_two_element_change(Mover& mover, Mesh& mesh, const Two_element_change<Mesh>& c) {
+std::vector<typename Mesh::Face_index> apply_two_element_change(Mover& mover, Mesh& mesh, const Two_element_change<Mesh>& c,
+                                                                const Group_membership<Mesh>& groups) {
   using Face = typename Mesh::Face_index;
   const Face f = mesh.face(c.shared), g = mesh.face(mesh.opposite(c.shared));
   mover.forget(f);
   mover.forget(g);
-  // the new elements are in the groups of both (phasemesh/groups.h)
-  const Group_membership<Mesh> groups(mesh);
   const auto common = groups.common(std::vector<Face>{f, g});
   const auto joined = CGAL::Euler::join_face(c.shared, mesh);
   const Face u = mesh.face(joined);
@@ -137,6 +137,7 @@ Topology_report two_element_pass(const char* name, Mesh& mesh, const Category_ru
   // collected at the end, so the sets of indices below stay true.
   const No_recycling<Mesh> no_recycling(mesh);
   Node_mover<Mesh, Kernel> mover(mesh, runs, gt, criterion);
+  const Group_membership<Mesh> groups(mesh);
   Random random(seed);
   Topology_report report;
   report.elements_before = mesh.number_of_faces();
@@ -158,7 +159,7 @@ Topology_report two_element_pass(const char* name, Mesh& mesh, const Category_ru
     processed.insert(g);
     removed.insert(g);
     removed.insert(f);
-    for (Face made : apply_two_element_change(mover, mesh, changes_of_f[*choice])) processed.insert(made);
+    for (Face made : apply_two_element_change(mover, mesh, changes_of_f[*choice], groups)) processed.insert(made);
     ++report.accepted;
   }
   // The cache is true for every element left (each change measured its
