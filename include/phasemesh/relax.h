@@ -51,7 +51,6 @@
 #include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/node_mover.h>
 #include <phasemesh/internal/rollback.h>
-#include <phasemesh/periodicity.h>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
@@ -230,18 +229,14 @@ Relax_report relax(Mesh& mesh, const Category_runs& runs, const NamedParameters&
   // The unknowns: the coordinates a node's mobility lets move. On a periodic
   // skeleton (phasemesh/periodicity.h) a side node and its image share theirs
   // (OOF2's periodic boundary conditions: the displacement along the side is
-  // the same on both sides, so the partners stay matched).
-  std::vector<Vertex> image(vertex_slots, Vertex());
-  for (const auto& [a, b] : partner_pairs(mesh, runs.domain()))
-    if (get(mobility, a) != Mobility::fixed && get(mobility, b) != Mobility::fixed) {
-      image[std::size_t(a)] = b;
-      image[std::size_t(b)] = a;
-    }
+  // the same on both sides, so the partners stay matched); the node mover's
+  // partners are those side nodes' pairs.
+  mover.move_partners(true);
   std::vector<int> dof(2 * vertex_slots, -1);
   int unknowns = 0;
   for (Vertex v : mesh.vertices()) {
     const Mobility m = get(mobility, v);
-    const Vertex u = image[std::size_t(v)];
+    const Vertex u = mover.partner_of(v);
     const bool tied = u != Vertex() && std::size_t(u) < std::size_t(v); // its image has its unknowns already
     for (int k = 0; k < 2; ++k)
       if (k == 0 ? can_move_x(m) : can_move_y(m))
