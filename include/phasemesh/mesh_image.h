@@ -24,8 +24,11 @@
 // 3. "optimize": edge collapses, flips and smoothing that never go below the
 //    angle floor or above the size bound (internal/mesh_image/
 //    mesh_optimization.h);
-// 4. "quads": pairs of triangles joined into quads with every angle within
-//    [30, 150] degrees (skipped without quads).
+// 4. "quads" (skipped without quads): more rounds of stage 3 in which a
+//    collapse may make triangles below the floor that it joins at once into
+//    quads with every angle within [30, 150] degrees (fewer nodes: a band of
+//    quads and triangles grades faster than triangles alone), then the
+//    remaining pairs of triangles joined into such quads.
 // Every element lies inside one region of the simplified boundaries, so the
 // homogeneity index is at least 1 - (the pixels the boundaries moved) /
 // (the image's pixels) >= the target (less homogeneity_tolerance, the
@@ -342,6 +345,7 @@ Mesh_image_report mesh_image_worker(Mesh& mesh, const Category_runs& runs,
     optimizer.run(4);
     stage_mesh("optimize");
     if (s.quads) {
+      optimizer.run_with_quads(3);
       optimizer.recombine(30, 150);
       stage_mesh("quads");
     }

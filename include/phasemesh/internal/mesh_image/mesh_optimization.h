@@ -19,9 +19,19 @@
 // satisfied before (angles, sizes, orientation, conformity to the
 // boundaries) it satisfies after. Smoothing visits the free nodes in an
 // order drawn from the seed.
-// recombine() then joins pairs of triangles across an edge that is not a
-// boundary into quads with every angle within [30, 150] degrees, the
-// squarest first.
+// When quads are allowed, run_with_quads() then does rounds in which a
+// collapse may also make triangles below the floor, as long as each of them
+// can be joined at once with a neighbour (made by the same collapse, or
+// outside it) into a good quad: convex, every angle within [30, 150]
+// degrees, every edge within the bound. A quad's angles are looser than a
+// triangle pair's (a trapezoid with sides 1 and 3 and height 1 is a good
+// quad, though either of its diagonals cuts off a triangle of 18.4
+// degrees), so a band of elements can halve or third its node spacing from
+// one row to the next where triangles at 20 degrees only halve it: fewer
+// nodes, and triangles-equivalent are two per node. These quads stay quads:
+// later collapses and smoothing keep them good.
+// recombine() then joins the remaining pairs of triangles across an edge that
+// is not a boundary into good quads, the squarest first.
 #ifndef PHASEMESH_INTERNAL_MESH_IMAGE_MESH_OPTIMIZATION_H
 #define PHASEMESH_INTERNAL_MESH_IMAGE_MESH_OPTIMIZATION_H
 
@@ -71,6 +81,14 @@ public:
       flip_pass();
       if (collapsed == 0) break;
     }
+  }
+
+  /// Runs `rounds` rounds in which a collapse may make triangles below the
+  /// floor that it joins at once into good quads (see the file comment).
+  void run_with_quads(int rounds) {
+    into_quads_ = true;
+    run(rounds);
+    into_quads_ = false;
   }
 
   std::size_t collapse_pass() {
@@ -198,6 +216,11 @@ private:
     double q = std::numeric_limits<double>::infinity();
     for (H h : CGAL::halfedges_around_target(m_.halfedge(v), m_)) {
       if (m_.is_border(h)) continue;
+      if (m_.degree(m_.face(h)) == 4) { // a quad only has to stay good
+        const H n = m_.next(h);
+        if (!good_quad(p, P(m_.target(n)), P(m_.target(m_.next(n))), P(m_.source(h)))) return -1;
+        continue;
+      }
       const V a = m_.target(m_.next(h)), b = m_.source(h);
       q = std::min(q, quality(p, P(a), P(b)));
     }
@@ -210,6 +233,8 @@ private:
     const V gone = m_.source(h), stays = m_.target(h);
     const Node_kind kg = kind(gone);
     if (kg == Node_kind::fixed) return false;
+    for (H g : {h, m_.opposite(h)}) // the faces on h go: they must be triangles
+      if (!m_.is_border(g) && m_.degree(m_.face(g)) != 3) return false;
     const bool along = w_.is_constrained(gone, stays);
     if (kg == Node_kind::on_boundary && !along) return false;
     if (kg == Node_kind::free && along) return false;
@@ -218,7 +243,9 @@ private:
     bool linked = false, checked = false; // the link condition, tested once and only when needed
     for (std::size_t t = 0; t < choices; ++t) {
       const Point p = targets[t];
-      if (!collapse_acceptable(h, p)) continue;
+      std::vector<Quad_join>& joins = joins_;
+      joins.clear();
+      if (!collapse_acceptable(h, p) && !(into_quads_ && collapse_into_quads(h, p, joins))) continue;
       if (!checked) {
         linked = CGAL::Euler::does_satisfy_link_condition(m_.edge(h), m_);
         checked = true;
@@ -239,13 +266,134 @@ private:
       m_.point(kept) = p;
       w_.kind[std::size_t(kept)] = k;
       for (V u : ends) w_.constrained.insert(pair_key(std::uint32_t(kept), std::uint32_t(u)));
+      for (const Quad_join& j : joins) {
+        const H e = m_.halfedge(j.at_kept ? kept : j.from, j.to);
+        CGAL_assertion(e.is_valid() && m_.degree(m_.face(e)) == 3 && m_.degree(m_.face(m_.opposite(e))) == 3);
+        CGAL::Euler::join_face(e, m_);
+      }
       return true;
     }
     return false;
   }
 
-  /// Whether the triangles around both ends of h, except the two on h, are
-  /// acceptable with both ends at p.
+  /// Whether the quad q0, q1, q2, q3 (counter-clockwise) is good: convex,
+  /// every angle within [30, 150] degrees (with 0.1 degree to spare for the
+  /// round-off of later measures), every edge within the bound.
+  bool good_quad(const Point& q0, const Point& q1, const Point& q2, const Point& q3) const {
+    const Point* q[4] = {&q0, &q1, &q2, &q3};
+    for (int k = 0; k < 4; ++k) {
+      const Point &prev = *q[(k + 3) % 4], &at = *q[k], &next = *q[(k + 1) % 4];
+      const double ux = next.x() - at.x(), uy = next.y() - at.y(), vx = prev.x() - at.x(), vy = prev.y() - at.y();
+      const double lu = ux * ux + uy * uy, lv = vx * vx + vy * vy;
+      if (!(ux * vy - uy * vx > 0) || lu > size2_) return false;
+      const double cosine = (ux * vx + uy * vy) / std::sqrt(lu * lv);
+      if (cosine < quad_cos_max_ || cosine > quad_cos_min_) return false;
+    }
+    return true;
+  }
+
+  /// An edge to join after a collapse: from the node kept (at_kept) or from
+  /// `from`, to `to`.
+  struct Quad_join {
+    bool at_kept;
+    V from, to;
+  };
+
+  /// Whether collapsing h with the node kept at p makes only elements that
+  /// are good, or triangles below the floor that can each be joined with a
+  /// neighbour into a good quad: then `joins` lists the edges to join after
+  /// the collapse. The faces on h are triangles (try_collapse checks).
+  bool collapse_into_quads(H h, const Point& p, std::vector<Quad_join>& joins) {
+    const V a = m_.source(h), b = m_.target(h);
+    const F on_h = m_.face(h), on_opposite = m_.face(m_.opposite(h));
+    // The faces around the node kept, clockwise, each as its nodes after the
+    // node kept, counter-clockwise (nodes[j][1..degree - 1]): the star of b
+    // from h's face on, then a's. Face j and face j + 1 share the edge from
+    // the node kept to nodes[j][1] (the last node of face j + 1).
+    std::vector<std::array<V, 4>>& nodes = star_nodes_;
+    std::vector<int>& degree = star_degree_;
+    nodes.clear();
+    degree.clear();
+    for (H start : {h, m_.opposite(h)})
+      for (H g : CGAL::halfedges_around_target(start, m_)) {
+        if (m_.is_border(g)) return false;
+        const F f = m_.face(g);
+        if (f == on_h || f == on_opposite) continue;
+        const int d = int(m_.degree(f));
+        if (d > 4) return false;
+        std::array<V, 4> face{};
+        H t = m_.next(g);
+        for (int i = 1; i < d; ++i, t = m_.next(t)) {
+          face[std::size_t(i)] = m_.target(t);
+          if (face[std::size_t(i)] == a || face[std::size_t(i)] == b) return false;
+        }
+        nodes.push_back(face);
+        degree.push_back(d);
+      }
+    const std::size_t k = nodes.size();
+    if (k < 3) return false;
+    { // the link condition: the ring of the node kept visits each node once
+      std::vector<V>& ring = ring_;
+      ring.clear();
+      for (std::size_t j = 0; j < k; ++j)
+        for (int i = 1; i + 1 < degree[j]; ++i) ring.push_back(nodes[j][std::size_t(i)]);
+      std::sort(ring.begin(), ring.end());
+      if (std::adjacent_find(ring.begin(), ring.end()) != ring.end()) return false;
+    }
+    auto at = [&](std::size_t j, int i) -> const Point& { return P(nodes[j][std::size_t(i)]); };
+    std::vector<char>&low = low_, &taken = taken_;
+    low.assign(k, 0);
+    taken.assign(k, 0);
+    for (std::size_t j = 0; j < k; ++j) {
+      if (degree[j] == 4) {
+        if (!good_quad(p, at(j, 1), at(j, 2), at(j, 3))) return false;
+        taken[j] = 1;
+        continue;
+      }
+      const double q = quality(p, at(j, 1), at(j, 2));
+      if (q < 0) return false;
+      low[j] = !acceptable(q);
+    }
+    joins.clear();
+    auto free_spoke = [&](V r) { return !w_.is_constrained(a, r) && !w_.is_constrained(b, r); };
+    // Triangles j = (p, x, y) and j + 1 = (p, z, x) make the quad p, z, x, y.
+    auto pair_with_next = [&](std::size_t j) {
+      const std::size_t n = (j + 1) % k;
+      return !taken[n] && degree[n] == 3 && free_spoke(nodes[j][1]) && good_quad(p, at(n, 1), at(j, 1), at(j, 2));
+    };
+    std::vector<F>& outside_taken = outside_taken_;
+    outside_taken.clear();
+    // First two low triangles together, then a low one with a good one
+    // (around the node kept, or the triangle across its far edge).
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t j = 0; j < k; ++j) {
+        if (!low[j] || taken[j]) continue;
+        const std::size_t next = (j + 1) % k, previous = (j + k - 1) % k;
+        if ((pass == 1 || low[next]) && pair_with_next(j)) {
+          taken[j] = taken[next] = 1;
+          joins.push_back({true, V(), nodes[j][1]});
+        } else if ((pass == 1 || low[previous]) && !taken[previous] && degree[previous] == 3 && pair_with_next(previous)) {
+          taken[j] = taken[previous] = 1;
+          joins.push_back({true, V(), nodes[previous][1]});
+        } else if (pass == 1) {
+          const V x = nodes[j][1], y = nodes[j][2];
+          const H o = m_.halfedge(y, x);
+          if (!o.is_valid() || m_.is_border(o) || m_.degree(m_.face(o)) != 3 || w_.is_constrained(x, y)) continue;
+          if (std::find(outside_taken.begin(), outside_taken.end(), m_.face(o)) != outside_taken.end()) continue;
+          const V z = m_.target(m_.next(o));
+          if (z == a || z == b || !good_quad(p, P(x), P(z), P(y))) continue;
+          taken[j] = 1;
+          outside_taken.push_back(m_.face(o));
+          joins.push_back({false, x, y});
+        }
+      }
+    for (std::size_t j = 0; j < k; ++j)
+      if (low[j] && !taken[j]) return false;
+    return true;
+  }
+
+  /// Whether the elements around both ends of h, except the two triangles on
+  /// h, are acceptable (a quad: good) with both ends at p.
   bool collapse_acceptable(H h, const Point& p) const {
     const V a = m_.source(h), b = m_.target(h);
     for (V v : {a, b})
@@ -253,6 +401,17 @@ private:
         if (m_.is_border(g)) continue;
         const F f = m_.face(g);
         if (f == m_.face(h) || f == m_.face(m_.opposite(h))) continue;
+        if (m_.degree(f) == 4) { // it keeps its four nodes, one of them at p
+          Point q[4];
+          int n = 0, ends = 0;
+          for (H t : CGAL::halfedges_around_face(g, m_)) {
+            const V u = m_.source(t);
+            ends += u == a || u == b;
+            q[n++] = u == a || u == b ? p : P(u);
+          }
+          if (ends != 1 || !good_quad(q[0], q[1], q[2], q[3])) return false;
+          continue;
+        }
         if (m_.degree(f) != 3) return false;
         const V x = m_.target(m_.next(g)), y = m_.source(g);
         const Point& px = x == a || x == b ? p : P(x);
@@ -282,6 +441,15 @@ private:
   Work_mesh& m_;
   Random random_;
   double min_sine2_, size2_;
+  double quad_cos_min_ = std::cos(30.1 * 3.14159265358979323846 / 180), quad_cos_max_ = std::cos(149.9 * 3.14159265358979323846 / 180);
+  bool into_quads_ = false; ///< in run_with_quads
+  // collapse_into_quads's work space, kept between calls
+  std::vector<std::array<V, 4>> star_nodes_;
+  std::vector<int> star_degree_;
+  std::vector<V> ring_;
+  std::vector<char> low_, taken_;
+  std::vector<F> outside_taken_;
+  std::vector<Quad_join> joins_;
 };
 
 } // namespace mesh_image
