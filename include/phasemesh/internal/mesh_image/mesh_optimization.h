@@ -26,9 +26,9 @@
 // degrees, every edge within the bound. A quad's angles are looser than a
 // triangle pair's (a trapezoid with sides 1 and 3 and height 1 is a good
 // quad, though either of its diagonals cuts off a triangle of 18.4
-// degrees), so a band of elements can halve or third its node spacing from
-// one row to the next where triangles at 20 degrees only halve it: fewer
-// nodes, and triangles-equivalent are two per node. These quads stay quads:
+// degrees), so a band of elements can triple its node spacing from one row
+// to the next where triangles at 20 degrees only double it: fewer nodes,
+// and a mesh has two triangles-equivalent per node inside. These quads stay quads:
 // later collapses and smoothing keep them good.
 // recombine() then joins the remaining pairs of triangles across an edge that
 // is not a boundary into good quads, the squarest first.
