@@ -57,6 +57,17 @@ std::vector<std::string> group_names(const Mesh& mesh, const std::string& prefix
   return names;
 }
 
+/// The keys in `range` that are in the group map `name` (none if there is
+/// no such map).
+template <class Key, class Mesh, class Range>
+std::vector<Key> group_members(const Mesh& mesh, const Range& range, const std::string& name) {
+  std::vector<Key> members;
+  if (const auto map = find_property_map<Key, bool>(mesh, name))
+    for (Key k : range)
+      if (get(*map, k)) members.push_back(k);
+  return members;
+}
+
 } // namespace internal
 
 /// The names of the mesh's node groups.
@@ -75,22 +86,14 @@ std::vector<std::string> element_group_names(const Mesh& mesh) {
 /// such group).
 template <class Mesh>
 std::vector<typename Mesh::Vertex_index> node_group(const Mesh& mesh, const std::string& name) {
-  std::vector<typename Mesh::Vertex_index> members;
-  if (const auto map = internal::find_property_map<typename Mesh::Vertex_index, bool>(mesh, node_group_prefix() + name))
-    for (auto v : mesh.vertices())
-      if (get(*map, v)) members.push_back(v);
-  return members;
+  return internal::group_members<typename Mesh::Vertex_index>(mesh, mesh.vertices(), node_group_prefix() + name);
 }
 
 /// The elements of the group `name`, in the mesh's order (none if there is no
 /// such group).
 template <class Mesh>
 std::vector<typename Mesh::Face_index> element_group(const Mesh& mesh, const std::string& name) {
-  std::vector<typename Mesh::Face_index> members;
-  if (const auto map = internal::find_property_map<typename Mesh::Face_index, bool>(mesh, element_group_prefix() + name))
-    for (auto f : mesh.faces())
-      if (get(*map, f)) members.push_back(f);
-  return members;
+  return internal::group_members<typename Mesh::Face_index>(mesh, mesh.faces(), element_group_prefix() + name);
 }
 
 namespace internal {

@@ -217,8 +217,7 @@ private:
     for (H h : CGAL::halfedges_around_target(m_.halfedge(v), m_)) {
       if (m_.is_border(h)) continue;
       if (m_.degree(m_.face(h)) == 4) { // a quad only has to stay good
-        const H n = m_.next(h);
-        if (!good_quad(p, P(m_.target(n)), P(m_.target(m_.next(n))), P(m_.source(h)))) return -1;
+        if (!good_quad_with(h, v, v, p)) return -1;
         continue;
       }
       const V a = m_.target(m_.next(h)), b = m_.source(h);
@@ -287,9 +286,23 @@ private:
       const double lu = ux * ux + uy * uy, lv = vx * vx + vy * vy;
       if (!(ux * vy - uy * vx > 0) || lu > size2_) return false;
       const double cosine = (ux * vx + uy * vy) / std::sqrt(lu * lv);
-      if (cosine < quad_cos_max_ || cosine > quad_cos_min_) return false;
+      if (cosine < cos_largest_quad_angle_ || cosine > cos_smallest_quad_angle_) return false;
     }
     return true;
+  }
+
+  /// Whether the quad of g has exactly one node that is a or b, and is good
+  /// with that node at p.
+  bool good_quad_with(H g, V a, V b, const Point& p) const {
+    Point q[4];
+    int n = 0, ends = 0;
+    for (H t : CGAL::halfedges_around_face(g, m_)) {
+      const V u = m_.source(t);
+      const bool end = u == a || u == b;
+      ends += end;
+      q[n++] = end ? p : P(u);
+    }
+    return ends == 1 && good_quad(q[0], q[1], q[2], q[3]);
   }
 
   /// An edge to join after a collapse: from the node kept (at_kept) or from
@@ -301,8 +314,9 @@ private:
 
   /// Whether collapsing h with the node kept at p makes only elements that
   /// are good, or triangles below the floor that can each be joined with a
-  /// neighbour into a good quad: then `joins` lists the edges to join after
-  /// the collapse. The faces on h are triangles (try_collapse checks).
+  /// neighbour into a good quad: then `joins` (empty on entry) lists the
+  /// edges to join after the collapse. The faces on h are triangles
+  /// (try_collapse checks).
   bool collapse_into_quads(H h, const Point& p, std::vector<Quad_join>& joins) {
     const V a = m_.source(h), b = m_.target(h);
     const F on_h = m_.face(h), on_opposite = m_.face(m_.opposite(h));
@@ -354,7 +368,6 @@ private:
       if (q < 0) return false;
       low[j] = !acceptable(q);
     }
-    joins.clear();
     auto free_spoke = [&](V r) { return !w_.is_constrained(a, r) && !w_.is_constrained(b, r); };
     // Triangles j = (p, x, y) and j + 1 = (p, z, x) make the quad p, z, x, y.
     auto pair_with_next = [&](std::size_t j) {
@@ -402,14 +415,7 @@ private:
         const F f = m_.face(g);
         if (f == m_.face(h) || f == m_.face(m_.opposite(h))) continue;
         if (m_.degree(f) == 4) { // it keeps its four nodes, one of them at p
-          Point q[4];
-          int n = 0, ends = 0;
-          for (H t : CGAL::halfedges_around_face(g, m_)) {
-            const V u = m_.source(t);
-            ends += u == a || u == b;
-            q[n++] = u == a || u == b ? p : P(u);
-          }
-          if (ends != 1 || !good_quad(q[0], q[1], q[2], q[3])) return false;
+          if (!good_quad_with(g, a, b, p)) return false;
           continue;
         }
         if (m_.degree(f) != 3) return false;
@@ -441,7 +447,7 @@ private:
   Work_mesh& m_;
   Random random_;
   double min_sine2_, size2_;
-  double quad_cos_min_ = std::cos(30.1 * 3.14159265358979323846 / 180), quad_cos_max_ = std::cos(149.9 * 3.14159265358979323846 / 180);
+  double cos_smallest_quad_angle_ = std::cos(30.1 * 3.14159265358979323846 / 180), cos_largest_quad_angle_ = std::cos(149.9 * 3.14159265358979323846 / 180);
   bool into_quads_ = false; ///< in run_with_quads
   // collapse_into_quads's work space, kept between calls
   std::vector<std::array<V, 4>> star_nodes_;
