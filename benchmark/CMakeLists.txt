@@ -31,3 +31,10 @@ target_link_libraries(sweep_auto PRIVATE phasemesh::io)
 find_package(PNG REQUIRED)
 add_executable(bench_read bench_read.cpp)
 target_link_libraries(bench_read PRIVATE phasemesh::io PNG::PNG)
+
+# 3D: category volumes against per-voxel clipping, and the cost of rebuilding
+# a tetrahedral structure (plain programs: Markdown / one line per run)
+add_executable(bench_category_volumes_3 bench_category_volumes_3.cpp)
+target_link_libraries(bench_category_volumes_3 PRIVATE phasemesh::phasemesh)
+add_executable(structure_3 structure_3.cpp)
+target_link_libraries(structure_3 PRIVATE phasemesh::phasemesh)

@@ -14,7 +14,8 @@ add_executable(phasemesh_tests
   test_topology.cpp
   test_auto.cpp
   test_reliability.cpp
-  test_mesh_image.cpp)
+  test_mesh_image.cpp
+  test_skeleton_3.cpp)
 target_link_libraries(phasemesh_tests PRIVATE phasemesh::io phasemesh::relax Catch2::Catch2WithMain)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(phasemesh_tests PRIVATE -Wall -Wextra $<$<BOOL:${PHASEMESH_WARNINGS_AS_ERRORS}>:-Werror>)

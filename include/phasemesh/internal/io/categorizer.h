@@ -49,14 +49,36 @@ public:
 
   explicit Categorizer(const Image_read_options& options) : options_(options) {}
 
+  /// Starts an image; a second call starts the next slice of a volume
+  /// (read_volume_3.h), which must have the first one's size and samples,
+  /// and its categories are numbered with the first one's.
   void start(const Image_layout& layout) {
-    layout_ = layout;
     const std::size_t wf = layout.width, hf = layout.height;
     const bool transposed = layout.orientation >= 5 && layout.orientation <= 8;
-    width_ = transposed ? hf : wf;
-    height_ = transposed ? wf : hf;
+    const std::size_t w_new = transposed ? hf : wf, h_new = transposed ? wf : hf;
+    if (slices_ > 0) {
+      if (w_new != width_ || h_new != height_)
+        throw Format_error("slice " + std::to_string(slices_) + " is " + std::to_string(w_new) + " x " +
+                           std::to_string(h_new) + " pixels, the first slice " + std::to_string(width_) + " x " +
+                           std::to_string(height_) + ": the slices of a volume must have one size");
+      if (layout.channels != layout_.channels || layout.format != layout_.format ||
+          layout.max_value != layout_.max_value)
+        throw Format_error("slice " + std::to_string(slices_) +
+                           " stores its samples unlike the first slice (channels, bits or sample format): "
+                           "the slices of a volume must have one layout");
+    }
+    layout_ = layout;
+    width_ = w_new;
+    height_ = h_new;
     const std::size_t n = width_ * height_;
-    if (n > options_.max_pixels) {
+    if (n > options_.max_pixels || (slices_ + 1) > options_.max_pixels / n) {
+      if (slices_ > 0) {
+        std::ostringstream s;
+        s << "the volume has more than " << options_.max_pixels << " voxels at slice " << slices_ << " ("
+          << width_ << " x " << height_ << " per slice), above the limit; raise the limit "
+          << "(--max-voxels, Image_read_options::max_pixels) if the machine has the memory";
+        throw Format_error(s.str());
+      }
       std::ostringstream s;
       s.precision(2);
       s << "the image has " << width_ << " x " << height_ << " = " << n
@@ -86,11 +108,16 @@ public:
     }
     // Category index of (x, y from the top): (height - 1 - y) * width + x.
     const long w = long(width_), h = long(height_);
-    base_ = (h - 1 - y0) * w + x0;
+    base_ = long(slices_ * n) + (h - 1 - y0) * w + x0;
     stride_row_ = xr - yr * w;
     stride_column_ = xc - yc * w;
-    assign_in_huge_pages(categories_, n, Category(0));
+    if (slices_ == 0) assign_in_huge_pages(categories_, n, Category(0));
+    else categories_.resize((slices_ + 1) * n, Category(0));
+    ++slices_;
   }
+
+  /// The number of images started (the slices of a volume).
+  std::size_t slices() const { return slices_; }
 
   template <class T>
   void row(std::size_t r, const T* samples) {
@@ -150,6 +177,15 @@ public:
 
   /// The categories, in phasemesh's order (row 0 at the bottom).
   Label_image finish() {
+    std::vector<std::uint32_t> colours = finish_categories();
+    Label_image image(width_, height_, std::move(categories_));
+    image.set_category_colours(std::move(colours));
+    return image;
+  }
+
+  /// Numbers the categories (see read_image.h) and returns the colour of
+  /// each; categories() then holds them, slice after slice.
+  std::vector<std::uint32_t> finish_categories() {
     std::vector<std::uint32_t> colours;
     if (options_.labels) {
       for (std::uint32_t v = 0; v <= top_; ++v) colours.push_back(grey(double(v)));
@@ -182,10 +218,14 @@ public:
       for (std::size_t m = 0; m < k; ++m)
         colours[m] = ramp ? grey(k == 1 ? 0.0 : 255.0 * double(m) / double(k - 1), 255.0) : colours_[order[m]];
     }
-    Label_image image(width_, height_, std::move(categories_));
-    image.set_category_colours(std::move(colours));
-    return image;
+    return colours;
   }
+
+  /// The categories of every slice, x fastest, then y from the bottom, then
+  /// the slice (valid after finish_categories()).
+  std::vector<Category>& categories() { return categories_; }
+  std::size_t width() const { return width_; }
+  std::size_t height() const { return height_; }
 
 private:
   std::uint32_t grey(double v, double max) const {
@@ -268,10 +308,11 @@ private:
 
   /// (x, y from the top) of file row r, column k, for messages.
   std::string where(std::size_t r, std::size_t k) const {
-    const long index = base_ + long(r) * stride_row_ + long(k) * stride_column_;
+    const long n = long(width_ * height_);
+    const long index = (base_ + long(r) * stride_row_ + long(k) * stride_column_) % n;
     const long w = long(width_);
     return "pixel (" + std::to_string(index % w) + ", " + std::to_string(long(height_) - 1 - index / w) +
-           ") from the top left";
+           ") from the top left" + (slices_ > 1 ? " of slice " + std::to_string(slices_ - 1) : std::string());
   }
   std::string label_problem(double v, std::size_t r, std::size_t k) const {
     std::ostringstream s;
@@ -286,7 +327,7 @@ private:
 
   Image_read_options options_;
   Image_layout layout_;
-  std::size_t width_ = 0, height_ = 0;
+  std::size_t width_ = 0, height_ = 0, slices_ = 0;
   long base_ = 0, stride_row_ = 0, stride_column_ = 0;
   std::vector<Category> categories_;
   // labels

@@ -12,7 +12,8 @@
 // signed or floating-point samples in any other layout are refused. The
 // Orientation tag is honoured in both paths (all eight values in the sample
 // path; 1 to 4 through libtiff's RGBA reader, which cannot transpose, so 5 to
-// 8 are refused there). Only the first image of a multi-page file is read.
+// 8 are refused there). Only the first image of a multi-page file is read,
+// unless the caller asks for every page (a volume).
 // Errors and warnings go to per-file handlers (TIFFOpenOptions, libtiff >=
 // 4.5), never to stderr.
 #ifndef PHASEMESH_INTERNAL_IO_TIFF_READER_H
@@ -85,9 +86,10 @@ inline int tiff_error_handler(TIFF*, void* user, const char* module, const char*
 inline int tiff_warning_handler(TIFF*, void*, const char*, const char*, va_list) { return 1; }
 
 /// Decodes the first image of a TIFF file into `sink` (image_rows.h), row by
-/// row where the layout allows it.
+/// row where the layout allows it; with `all_pages`, every image of the file
+/// in turn (sink.start once per page: the pages of a volume).
 template <class Sink>
-void decode_tiff(const unsigned char* data, std::size_t size, Sink& sink) {
+void decode_tiff(const unsigned char* data, std::size_t size, Sink& sink, bool all_pages = false) {
   const bool little = size >= 4 && data[0] == 'I' && data[1] == 'I' && data[2] == 42 && data[3] == 0;
   const bool big = size >= 4 && data[0] == 'M' && data[1] == 'M' && data[2] == 0 && data[3] == 42;
   const bool big_tiff = size >= 4 && ((data[0] == 'I' && data[1] == 'I' && data[2] == 43) ||
@@ -111,6 +113,7 @@ void decode_tiff(const unsigned char* data, std::size_t size, Sink& sink) {
   };
   if (!tif) throw fail("cannot read the header");
 
+  auto one_page = [&]() {
   std::uint32_t width = 0, height = 0;
   std::uint16_t samples_per_pixel = 1, bits = 1, photometric = PHOTOMETRIC_MINISBLACK,
                 planar = PLANARCONFIG_CONTIG, sample_format = SAMPLEFORMAT_UINT, orientation = ORIENTATION_TOPLEFT;
@@ -218,6 +221,16 @@ void decode_tiff(const unsigned char* data, std::size_t size, Sink& sink) {
       row[4 * x + 3] = std::uint8_t(TIFFGetA(pixels[x]));
     }
     sink.row(y, static_cast<const std::uint8_t*>(row.data()));
+  }
+  };
+  for (;;) {
+    one_page();
+    if (!all_pages) break;
+    memory.message[0] = '\0';
+    if (!TIFFReadDirectory(tif.get())) {
+      if (memory.message[0]) throw fail("cannot read the next page");
+      break;
+    }
   }
 }
 

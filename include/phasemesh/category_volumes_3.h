@@ -1,0 +1,394 @@
+// phasemesh/category_volumes_3.h -- the exact volume of each voxel category
+// inside a tetrahedron, its homogeneity and dominant category (the 3D
+// counterpart of category_areas.h; doc/method_3.md section 4).
+//
+// Voxel_runs_3(volume) is built once per volume (O(voxels)): every row of
+// voxels along x (fixed y index j and z index k) as runs of one category.
+// category_volumes_3(runs, p0, p1, p2, p3, out) then sums, for every row the
+// tetrahedron's bounding box meets and every run of that row within it, the
+// volume of the tetrahedron intersected with the run's box
+// [x0, x1] x [j, j + 1] x [k, k + 1] (in voxel units). So the work grows with
+// the tetrahedron's cross-section in rows (its surface, in voxels) plus the
+// category changes it crosses, not with its volume: a homogeneous row costs
+// one intersection however long it is.
+//
+// A box inside T counts whole and a box beyond one of T's planes not at all
+// (exact tests on its corners). Otherwise T n B is computed exactly: its boundary is the part of T's four faces
+// inside B (each triangle clipped by B's six planes) and the part of B's six
+// faces inside T (each rectangle clipped by T's four planes), and its volume
+// the sum over those polygons of the signed volumes of the cones they make
+// with a corner of B (the divergence theorem). Where a face of T lies in a
+// plane of B with the same outward side, the patch is counted once (B's face
+// is dropped); with opposite sides the two copies cancel. Every new vertex
+// is a rational function of the nodes (planes through the nodes or at
+// integer voxel coordinates, crossings by linear interpolation), so under
+// Epeck the volumes are exact and sum exactly to the tetrahedron's volume,
+// and over a skeleton each category's volumes sum exactly to its voxels'
+// volume. Under Epick they do so to round-off.
+//
+// Homogeneity (homogeneity_3): H = max_c V_c / sum_c V_c (the sum of the
+// clipped volumes, so an element in one category has H = 1 exactly),
+// clamped to 1, and the dominant category the lowest c attaining the
+// maximum; an illegal tetrahedron has H = 0 and category -1 (OOF3D's rule).
+// update_homogeneity_3(skeleton, runs) writes both properties of every
+// element.
+#ifndef PHASEMESH_CATEGORY_VOLUMES_3_H
+#define PHASEMESH_CATEGORY_VOLUMES_3_H
+
+#include <phasemesh/energy_3.h>
+#include <phasemesh/exceptions.h>
+#include <phasemesh/internal/exact_number.h>
+#include <phasemesh/label_volume_3.h>
+#include <phasemesh/skeleton_3.h>
+
+#include <CGAL/Kernel_traits.h>
+#include <CGAL/number_utils.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace phasemesh {
+
+/// The voxels of a volume as runs along x, row by row (see the file
+/// comment). Volume is a model of VolumeSamplingTraits.
+class Voxel_runs_3 {
+public:
+  using Category = std::uint32_t;
+  struct Run {
+    std::uint32_t begin; ///< first voxel (x index) of the run
+    Category category;
+  };
+
+  template <class Volume>
+  explicit Voxel_runs_3(const Volume& volume)
+    : nx_(volume.width()), ny_(volume.height()), nz_(volume.depth()),
+      size_{volume.physical_width(), volume.physical_height(), volume.physical_depth()},
+      number_of_categories_(volume.number_of_categories()) {
+    check_voxel_counts(nx_, ny_, nz_);
+    row_begin_.reserve(ny_ * nz_ + 1);
+    for (std::size_t k = 0; k < nz_; ++k)
+      for (std::size_t j = 0; j < ny_; ++j) {
+        row_begin_.push_back(runs_.size());
+        for (std::size_t i = 0; i < nx_; ++i) {
+          const Category c = Category(volume.category(i, j, k));
+          if (i == 0 || c != runs_.back().category) runs_.push_back({std::uint32_t(i), c});
+        }
+      }
+    row_begin_.push_back(runs_.size());
+    voxel_counts_.assign(number_of_categories_, 0);
+    for (std::size_t r = 0; r + 1 < row_begin_.size(); ++r)
+      for (std::size_t q = row_begin_[r]; q < row_begin_[r + 1]; ++q) {
+        const std::size_t end = q + 1 < row_begin_[r + 1] ? runs_[q + 1].begin : nx_;
+        voxel_counts_[runs_[q].category] += end - runs_[q].begin;
+      }
+  }
+
+  std::size_t width() const { return nx_; }
+  std::size_t height() const { return ny_; }
+  std::size_t depth() const { return nz_; }
+  /// The box's physical size (X, Y, Z).
+  const std::array<double, 3>& physical_size() const { return size_; }
+  std::size_t number_of_categories() const { return number_of_categories_; }
+  /// The number of voxels of each category.
+  const std::vector<std::size_t>& voxel_counts() const { return voxel_counts_; }
+  /// The runs of row (j, k): [first, last), each run ending where the next
+  /// begins (the last at width()).
+  std::pair<const Run*, const Run*> row(std::size_t j, std::size_t k) const {
+    const std::size_t r = j + ny_ * k;
+    return {runs_.data() + row_begin_[r], runs_.data() + row_begin_[r + 1]};
+  }
+  std::size_t number_of_runs() const { return runs_.size(); }
+
+private:
+  std::size_t nx_, ny_, nz_;
+  std::array<double, 3> size_;
+  std::size_t number_of_categories_;
+  std::vector<std::size_t> row_begin_;
+  std::vector<Run> runs_;
+  std::vector<std::size_t> voxel_counts_;
+};
+
+namespace internal {
+
+template <class FT>
+struct Point_ft {
+  FT x[3];
+};
+
+/// Clips the convex polygon `in` to { p : distance(p) <= 0 } (Sutherland and
+/// Hodgman), writing the result to `out`.
+template <class FT, class Distance>
+void clip_polygon(const std::vector<Point_ft<FT>>& in, std::vector<Point_ft<FT>>& out, const Distance& distance,
+                  std::vector<FT>& d) {
+  out.clear();
+  const std::size_t n = in.size();
+  if (n == 0) return;
+  d.resize(n);
+  bool any_out = false, any_in = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i] = distance(in[i]);
+    if (d[i] > FT(0)) any_out = true;
+    else any_in = true;
+  }
+  if (!any_out) {
+    out = in;
+    return;
+  }
+  if (!any_in) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    const bool in_i = !(d[i] > FT(0)), in_j = !(d[j] > FT(0));
+    if (in_i) out.push_back(in[i]);
+    if (in_i != in_j && d[i] != FT(0) && d[j] != FT(0)) {
+      const FT t = d[i] / (d[i] - d[j]);
+      Point_ft<FT> p;
+      for (int a = 0; a < 3; ++a) p.x[a] = in[i].x[a] + (in[j].x[a] - in[i].x[a]) * t;
+      out.push_back(p);
+    }
+  }
+  if (out.size() < 3) out.clear();
+}
+
+/// Six times the signed volume of the cones of polygon `poly` with apex `o`.
+template <class FT>
+FT cone_volume_6(const std::vector<Point_ft<FT>>& poly, const Point_ft<FT>& o) {
+  FT total(0);
+  if (poly.size() < 3) return total;
+  FT a[3];
+  for (int c = 0; c < 3; ++c) a[c] = poly[0].x[c] - o.x[c];
+  for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
+    FT b[3], e[3];
+    for (int c = 0; c < 3; ++c) {
+      b[c] = poly[i].x[c] - o.x[c];
+      e[c] = poly[i + 1].x[c] - o.x[c];
+    }
+    total += a[0] * (b[1] * e[2] - b[2] * e[1]) - a[1] * (b[0] * e[2] - b[2] * e[0]) +
+             a[2] * (b[0] * e[1] - b[1] * e[0]);
+  }
+  return total;
+}
+
+/// The volume of tetrahedron t (voxel units, positively oriented) inside
+/// boxes along a row: a reusable worker holding T's planes and scratch space.
+template <class FT>
+class Tetrahedron_box_clipper {
+public:
+  using P = Point_ft<FT>;
+  explicit Tetrahedron_box_clipper(const std::array<P, 4>& t) : t_(t) {
+    for (int f = 0; f < 4; ++f) {
+      const P& a = t[tetrahedron_faces[f][0]];
+      const P& b = t[tetrahedron_faces[f][1]];
+      const P& c = t[tetrahedron_faces[f][2]];
+      FT u[3], v[3];
+      for (int k = 0; k < 3; ++k) {
+        u[k] = b.x[k] - a.x[k];
+        v[k] = c.x[k] - a.x[k];
+      }
+      // Outward normal (VTK's faces are outward for a positive tetrahedron).
+      normal_[f][0] = u[1] * v[2] - u[2] * v[1];
+      normal_[f][1] = u[2] * v[0] - u[0] * v[2];
+      normal_[f][2] = u[0] * v[1] - u[1] * v[0];
+      offset_[f] = normal_[f][0] * a.x[0] + normal_[f][1] * a.x[1] + normal_[f][2] * a.x[2];
+    }
+  }
+
+  /// Six times the volume of T n [lo, hi] (componentwise). With
+  /// `short_cuts` (the default), a box inside T (every corner on the inner
+  /// side of every plane) counts whole and a box beyond one of T's planes
+  /// not at all; the tests are exact, so they change no volume (the tests
+  /// and the benchmark's per-voxel oracle clip without them).
+  FT box_volume_6(const FT lo[3], const FT hi[3], bool short_cuts = true) {
+    const P origin{{lo[0], lo[1], lo[2]}};
+    bool inside = short_cuts;
+    for (int f = 0; f < 4 && short_cuts; ++f) {
+      int out = 0;
+      for (int corner = 0; corner < 8; ++corner) {
+        const P q{{corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1], corner & 4 ? hi[2] : lo[2]}};
+        if (distance(f, q) > FT(0)) ++out;
+      }
+      if (out == 8) return FT(0);
+      if (out > 0) inside = false;
+    }
+    if (inside) return FT(6) * (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    FT total(0);
+    // T's faces clipped by the box.
+    for (int f = 0; f < 4; ++f) {
+      poly_ = {t_[tetrahedron_faces[f][0]], t_[tetrahedron_faces[f][1]], t_[tetrahedron_faces[f][2]]};
+      for (int axis = 0; axis < 3 && !poly_.empty(); ++axis) {
+        clip_polygon(poly_, next_, [&](const P& p) { return lo[axis] - p.x[axis]; }, d_);
+        clip_polygon(next_, poly_, [&](const P& p) { return p.x[axis] - hi[axis]; }, d_);
+      }
+      total += cone_volume_6(poly_, origin);
+    }
+    // The box's faces clipped by T.
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side) {
+        const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+        const FT at = side ? hi[axis] : lo[axis];
+        // Outward: +axis on the high side, -axis on the low side; (b, c)
+        // counter-clockwise seen from +axis.
+        P q[4];
+        for (P& p : q) p.x[axis] = at;
+        q[0].x[b] = lo[b]; q[0].x[c] = lo[c];
+        q[1].x[b] = hi[b]; q[1].x[c] = lo[c];
+        q[2].x[b] = hi[b]; q[2].x[c] = hi[c];
+        q[3].x[b] = lo[b]; q[3].x[c] = hi[c];
+        if (side) poly_ = {q[0], q[1], q[2], q[3]};
+        else poly_ = {q[0], q[3], q[2], q[1]};
+        for (int f = 0; f < 4 && !poly_.empty(); ++f) {
+          // Coplanar with T's face f: counted on T's side if both face out
+          // the same way; the opposite case cancels, so keep it whole.
+          bool coplanar = true;
+          for (const P& p : poly_)
+            if (distance(f, p) != FT(0)) {
+              coplanar = false;
+              break;
+            }
+          if (coplanar) {
+            if ((normal_[f][axis] > FT(0)) == (side == 1) && normal_[f][axis] != FT(0)) poly_.clear();
+            continue;
+          }
+          clip_polygon(poly_, next_, [&](const P& p) { return distance(f, p); }, d_);
+          poly_.swap(next_);
+        }
+        total += cone_volume_6(poly_, origin);
+      }
+    return total;
+  }
+
+private:
+  FT distance(int f, const P& p) const {
+    return normal_[f][0] * p.x[0] + normal_[f][1] * p.x[1] + normal_[f][2] * p.x[2] - offset_[f];
+  }
+
+  std::array<P, 4> t_;
+  FT normal_[4][3];
+  FT offset_[4];
+  std::vector<P> poly_, next_;
+  std::vector<FT> d_;
+};
+
+template <class FT>
+long floor_index(const FT& v) {
+  const double d = CGAL::to_double(v);
+  long i = long(std::floor(d));
+  // to_double may round across an integer: correct against the exact value.
+  while (FT(double(i)) > v) --i;
+  while (FT(double(i + 1)) <= v) ++i;
+  return i;
+}
+
+} // namespace internal
+
+/// The volume of every category inside the tetrahedron (p0, p1, p2, p3),
+/// in physical units, as (category, volume) pairs in increasing category
+/// order, categories with no volume left out (see the file comment).
+/// Precondition: the tetrahedron is positively oriented; a node outside the
+/// box is clamped to it in the sense that only voxels count.
+template <class Point>
+void category_volumes_3(const Voxel_runs_3& runs, const Point& p0, const Point& p1, const Point& p2,
+                        const Point& p3,
+                        std::vector<std::pair<std::uint32_t, typename CGAL::Kernel_traits<Point>::Kernel::FT>>& out) {
+  using Kernel_FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
+  // The work is done on the exact values behind lazy numbers (a DAG of lazy
+  // operations per clip would cost far more than the exact arithmetic).
+  using FT = internal::Exact_value_type<Kernel_FT>;
+  using P = internal::Point_ft<FT>;
+  out.clear();
+  const auto& size = runs.physical_size();
+  const FT scale[3] = {FT(double(runs.width())) / FT(size[0]), FT(double(runs.height())) / FT(size[1]),
+                       FT(double(runs.depth())) / FT(size[2])};
+  const Point* points[4] = {&p0, &p1, &p2, &p3};
+  std::array<P, 4> t;
+  for (int v = 0; v < 4; ++v) {
+    t[v].x[0] = internal::exact_value(points[v]->x()) * scale[0];
+    t[v].x[1] = internal::exact_value(points[v]->y()) * scale[1];
+    t[v].x[2] = internal::exact_value(points[v]->z()) * scale[2];
+  }
+  long lo[3], hi[3];
+  const long n[3] = {long(runs.width()), long(runs.height()), long(runs.depth())};
+  for (int a = 0; a < 3; ++a) {
+    FT mn = t[0].x[a], mx = t[0].x[a];
+    for (int v = 1; v < 4; ++v) {
+      if (t[v].x[a] < mn) mn = t[v].x[a];
+      if (t[v].x[a] > mx) mx = t[v].x[a];
+    }
+    lo[a] = std::max(0L, internal::floor_index(mn));
+    hi[a] = std::min(n[a], internal::floor_index(mx) + 1); // rows [lo, hi)
+    // A tetrahedron that ends exactly on a voxel plane does not enter the next row.
+    if (hi[a] > lo[a] && FT(double(hi[a] - 1)) == mx && hi[a] - 1 > lo[a]) --hi[a];
+  }
+  internal::Tetrahedron_box_clipper<FT> clipper(t);
+  std::vector<std::pair<std::uint32_t, FT>> sums; // unsorted accumulation
+  const FT physical = FT(size[0]) * FT(size[1]) * FT(size[2]) /
+                      (FT(double(runs.width())) * FT(double(runs.height())) * FT(double(runs.depth())) * FT(6));
+  for (long k = lo[2]; k < hi[2]; ++k)
+    for (long j = lo[1]; j < hi[1]; ++j) {
+      const auto [first, last] = runs.row(std::size_t(j), std::size_t(k));
+      for (const auto* r = first; r != last; ++r) {
+        const long begin = long(r->begin);
+        const long end = r + 1 != last ? long((r + 1)->begin) : n[0];
+        if (end <= lo[0] || begin >= hi[0]) continue;
+        const FT box_lo[3] = {FT(double(std::max(begin, lo[0]))), FT(double(j)), FT(double(k))};
+        const FT box_hi[3] = {FT(double(std::min(end, hi[0]))), FT(double(j + 1)), FT(double(k + 1))};
+        const FT v = clipper.box_volume_6(box_lo, box_hi);
+        if (v == FT(0)) continue;
+        bool found = false;
+        for (auto& s : sums)
+          if (s.first == r->category) {
+            s.second += v;
+            found = true;
+            break;
+          }
+        if (!found) sums.emplace_back(r->category, v);
+      }
+    }
+  std::sort(sums.begin(), sums.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& s : sums) out.emplace_back(s.first, Kernel_FT(s.second * physical));
+}
+
+/// The homogeneity and dominant category of an element.
+struct Element_homogeneity_3 {
+  double homogeneity = 0;
+  int category = -1;
+};
+
+/// The homogeneity of the tetrahedron (p0, p1, p2, p3) (see the file comment).
+template <class Point>
+Element_homogeneity_3 homogeneity_3(const Voxel_runs_3& runs, const Point& p0, const Point& p1, const Point& p2,
+                                    const Point& p3) {
+  using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
+  if (is_illegal_tetrahedron(p0, p1, p2, p3)) return {0.0, -1};
+  std::vector<std::pair<std::uint32_t, FT>> volumes;
+  category_volumes_3(runs, p0, p1, p2, p3, volumes);
+  if (volumes.empty()) return {0.0, -1};
+  FT total(0);
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < volumes.size(); ++i) {
+    total += volumes[i].second;
+    if (volumes[i].second > volumes[best].second) best = i;
+  }
+  if (volumes.size() == 1) return {1.0, int(volumes[0].first)};
+  return {std::min(1.0, CGAL::to_double(volumes[best].second / total)), int(volumes[best].first)};
+}
+
+/// Writes the homogeneity and category of every element of `skeleton`.
+template <class K>
+void update_homogeneity_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& runs) {
+  for (std::uint32_t e = 0; e < skeleton.number_of_elements(); ++e) {
+    const auto& t = skeleton.element(e);
+    const auto h = homogeneity_3(runs, skeleton.point(t[0]), skeleton.point(t[1]), skeleton.point(t[2]),
+                                 skeleton.point(t[3]));
+    skeleton.set_homogeneity(e, h.homogeneity);
+    skeleton.set_category(e, h.category);
+  }
+}
+
+} // namespace phasemesh
+
+#endif // PHASEMESH_CATEGORY_VOLUMES_3_H

@@ -1,0 +1,390 @@
+// 3D skeletons (doc/skeleton_3.md): volumes read from TIFF pages, slices and
+// raw category maps; OOF3D's grid (CHK3D-1); check_skeleton_3; exact category
+// volumes over every OOF3D reference skeleton (CHK3D-2) and against a
+// per-voxel decomposition; energies and legality; the JSON format.
+#include "test_support.h"
+
+#include <phasemesh/category_volumes_3.h>
+#include <phasemesh/energy_3.h>
+#include <phasemesh/grid_skeleton_3.h>
+#include <phasemesh/io/read_volume_3.h>
+#include <phasemesh/io/skeleton_3_json.h>
+#include <phasemesh/is_valid_skeleton_3.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace {
+
+using phasemesh::Label_volume_3;
+using phasemesh_test::bundled;
+using phasemesh_test::read_json;
+using phasemesh_test::test_data;
+using phasemesh::Skeleton_3;
+
+std::string reference_3(const std::string& name) { return test_data("oof3d-reference/skeletons/" + name + ".json"); }
+
+/// The category map a converted OOF3D skeleton names, at the skeleton's size.
+template <class K>
+Label_volume_3 category_map_of(const phasemesh::Skeleton_3_file_info& info, const Skeleton_3<K>& s) {
+  const std::string id = info.microstructure.at("category_map").get<std::string>();
+  std::string header;
+  for (const auto& f : std::filesystem::directory_iterator(bundled("oof3d"))) {
+    const std::string name = f.path().filename().string();
+    if (name.find(id) != std::string::npos && name.size() > 5 && name.substr(name.size() - 5) == ".json")
+      header = f.path().string();
+  }
+  REQUIRE(!header.empty());
+  Label_volume_3 v = phasemesh::read_label_volume_3(header);
+  v.set_physical_size(CGAL::to_double(s.size()[0]), CGAL::to_double(s.size()[1]), CGAL::to_double(s.size()[2]));
+  return v;
+}
+
+template <class K>
+std::set<std::array<std::uint32_t, 2>> segments_of(const Skeleton_3<K>& s) {
+  std::set<std::array<std::uint32_t, 2>> out;
+  for (const auto& t : s.elements())
+    for (const auto& e : phasemesh::internal::tetrahedron_edges)
+      out.insert({std::min(t[e[0]], t[e[1]]), std::max(t[e[0]], t[e[1]])});
+  return out;
+}
+
+template <class K>
+std::set<std::array<std::uint32_t, 3>> faces_of(const Skeleton_3<K>& s) {
+  std::set<std::array<std::uint32_t, 3>> out;
+  for (const auto& t : s.elements())
+    for (const auto& f : phasemesh::internal::tetrahedron_faces) {
+      std::array<std::uint32_t, 3> x = {t[f[0]], t[f[1]], t[f[2]]};
+      std::sort(x.begin(), x.end());
+      out.insert(x);
+    }
+  return out;
+}
+
+std::array<std::uint32_t, 3> rotated_to_smallest(std::array<std::uint32_t, 3> f) {
+  while (!(f[0] < f[1] && f[0] < f[2])) std::rotate(f.begin(), f.begin() + 1, f.end());
+  return f;
+}
+
+Label_volume_3 five_colour_volume() { return phasemesh::read_label_volume_3(bundled("oof3d/categories_5color_6070737caf.json")); }
+
+} // namespace
+
+TEST_CASE("volumes: a multi-page TIFF, a folder of slices and OOF3D's category map agree", "[volume3][io]") {
+  const Label_volume_3 raw = five_colour_volume();
+  CHECK(raw.width() == 20);
+  CHECK(raw.height() == 20);
+  CHECK(raw.depth() == 20);
+  CHECK(raw.number_of_categories() == 5);
+  CHECK(raw.category_names() == std::vector<std::string>{"#5959f3", "#59f359", "#f35959", "#f3f359", "#fefefe"});
+  const Label_volume_3 tiff = phasemesh::read_label_volume_3(bundled("oof3d/5color_stack.tif"));
+  CHECK(tiff.categories() == raw.categories());
+  CHECK(tiff.category_names() == raw.category_names());
+  // The PNG slices (4-bit palettes) give the same voxels, in numeric order
+  // (slice2 before slice10).
+  const Label_volume_3 slices = phasemesh::read_label_volume_3(bundled("oof3d/5color_slices"));
+  CHECK(slices.categories() == raw.categories());
+  // The voxel counts OOF3D stored.
+  const phasemesh::Voxel_runs_3 runs(raw);
+  CHECK(runs.voxel_counts() == std::vector<std::size_t>{1205, 1020, 1077, 2313, 2385});
+  CHECK(phasemesh::numeric_order({"s10.png", "s2.png", "s1.png", "s02a.png"}) ==
+        std::vector<std::string>{"s1.png", "s2.png", "s02a.png", "s10.png"});
+}
+
+TEST_CASE("volumes: bad volumes are refused with a reason", "[volume3][io][errors]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("phasemesh_volume_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return (dir / name).string();
+  };
+  write("v.raw", std::string(7, '\0'));
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(write("short.json", R"({"file": "v.raw", "dtype": "uint8", "isize": [2, 2, 2]})")),
+                  phasemesh::Format_error);
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(write("dtype.json", R"({"file": "v.raw", "dtype": "float32", "isize": [7, 1, 1]})")),
+                  phasemesh::Format_error);
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(write("isize.json", R"({"file": "v.raw", "isize": [7, 0, 1]})")),
+                  phasemesh::Format_error);
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(write("notjson.json", "{")), phasemesh::Format_error);
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(write("nofile.json", R"({"file": "absent.raw", "isize": [7, 1, 1]})")),
+                  phasemesh::File_error);
+  CHECK_NOTHROW(phasemesh::read_label_volume_3(write("ok.json", R"({"file": "v.raw", "isize": [7, 1, 1]})")));
+  phasemesh::Image_read_options threshold;
+  threshold.threshold_grey = 1;
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3((dir / "ok.json").string(), threshold), phasemesh::Invalid_parameter);
+  // Slices of different sizes.
+  const std::string a = bundled("oof3d/5color_slices/slice0.png"), b = bundled("small.ppm");
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(std::vector<std::string>{a, b}), phasemesh::Format_error);
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(std::vector<std::string>{}), phasemesh::Invalid_parameter);
+  fs::create_directories(dir / "empty");
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3((dir / "empty").string()), phasemesh::File_error);
+  phasemesh::Image_read_options small;
+  small.max_pixels = 7999;
+  CHECK_THROWS_AS(phasemesh::read_label_volume_3(bundled("oof3d/5color_stack.tif"), small), phasemesh::Format_error);
+  fs::remove_all(dir);
+}
+
+TEMPLATE_TEST_CASE("CHK3D-1: OOF3D's 4x4x4 grid on 5color is savetest, index for index", "[grid3][oof3d][chk3d1]",
+                   PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  const Label_volume_3 volume = five_colour_volume();
+  Skeleton_3<K> grid;
+  phasemesh::make_grid_skeleton_3(grid, volume, 4, 4, 4);
+  const Skeleton_3<K> save = phasemesh::read_skeleton_3_json<K>(reference_3("savetest"));
+  REQUIRE(grid.number_of_nodes() == 125);
+  REQUIRE(grid.number_of_elements() == 320);
+  CHECK(grid.elements() == save.elements());
+  bool same_points = true;
+  for (std::uint32_t n = 0; n < 125; ++n) same_points = same_points && grid.point(n) == save.point(n);
+  CHECK(same_points);
+  CHECK(segments_of(grid).size() == 540);
+  CHECK(faces_of(grid).size() == 736);
+  CHECK(phasemesh::check_skeleton_3(grid).problem == "");
+  // OOF3D's named boundaries: the same corners and box edges; the same
+  // oriented boundary triangles (each listed from its smallest node here).
+  CHECK(grid.groups().point_boundaries == save.groups().point_boundaries);
+  CHECK(grid.groups().edge_boundaries == save.groups().edge_boundaries);
+  for (const auto& [name, faces] : save.groups().face_boundaries) {
+    std::set<std::array<std::uint32_t, 3>> expected, got;
+    for (auto f : faces) expected.insert(rotated_to_smallest(f));
+    for (auto f : grid.groups().face_boundaries[name]) got.insert(rotated_to_smallest(f));
+    CHECK(got == expected);
+  }
+  // Mobility: corners fixed in three axes, edge nodes in two, face nodes in one.
+  CHECK(grid.mobility(0) == 7);
+  CHECK(grid.mobility(1) == 3);  // (0, 0, 5): on the x = 0, y = 0 edge
+  CHECK(grid.mobility(31) == 0); // (5, 5, 5)... an interior node
+  Skeleton_3<K> middling;
+  phasemesh::make_grid_skeleton_3(middling, volume, 4, 4, 4, phasemesh::parameters::arrangement(phasemesh::Arrangement::middling));
+  CHECK(middling.number_of_nodes() == 125);
+  CHECK(middling.number_of_elements() == 320);
+  CHECK(segments_of(middling).size() == 540);
+  CHECK(faces_of(middling).size() == 736);
+  CHECK(phasemesh::check_skeleton_3(middling).problem == "");
+  CHECK(middling.elements() != grid.elements());
+  // OOF3D's Skeleton.Simple: one cube per voxel.
+  Skeleton_3<K> simple;
+  phasemesh::make_grid_skeleton_3(simple, volume, 20, 20, 20);
+  CHECK(simple.number_of_nodes() == 9261);
+  CHECK(simple.number_of_elements() == 40000);
+  CHECK(segments_of(simple).size() == 51660);
+  CHECK(faces_of(simple).size() == 82400);
+  CHECK(phasemesh::check_skeleton_3(simple).problem == "");
+  // Refusals leave the skeleton as it was.
+  CHECK_THROWS_AS(phasemesh::make_grid_skeleton_3(grid, volume, 0, 4, 4), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::make_grid_skeleton_3(grid, volume, 4, 4, 4,
+                                                  phasemesh::parameters::arrangement(phasemesh::Arrangement::liberal)),
+                  phasemesh::Invalid_parameter);
+  CHECK(grid.number_of_elements() == 320);
+}
+
+TEMPLATE_TEST_CASE("CHK3D-2: category volumes sum to every category's voxel volume on OOF3D's skeletons",
+                   "[volume3][oof3d][chk3d2]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  using FT = typename K::FT;
+  using Exact = phasemesh::internal::Exact_value_type<FT>;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<FT>::Is_exact::value;
+  // Under Epeck (exact arithmetic, slower) the skeletons of every kind of
+  // microstructure and modifier; under the double kernels every one.
+  const std::set<std::string> exact_subset = {"savetest", "refine_5True", "snaprefine_1", "anneal", "smooth1",
+                                              "bluegreen444", "smalloctant.skel", "two_walls.skeleton",
+                                              "sixedges.skel", "rationalize"};
+  std::size_t checked = 0;
+  for (const auto& f : std::filesystem::directory_iterator(test_data("oof3d-reference/skeletons"))) {
+    const std::string name = f.path().stem().string();
+    if (exact && !exact_subset.count(name)) continue;
+    phasemesh::Skeleton_3_file_info info;
+    const Skeleton_3<K> s = phasemesh::read_skeleton_3_json<K>(f.path().string(), &info);
+    INFO(name);
+    CHECK(phasemesh::check_skeleton_3(s, phasemesh::parameters::illegal_elements_allowed(true)).problem == "");
+    const Label_volume_3 volume = category_map_of(info, s);
+    const phasemesh::Voxel_runs_3 runs(volume);
+    std::vector<Exact> sum(volume.number_of_categories(), Exact(0));
+    std::vector<std::pair<std::uint32_t, FT>> out;
+    for (const auto& t : s.elements()) {
+      phasemesh::category_volumes_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]), out);
+      Exact total(0);
+      for (const auto& [c, v] : out) {
+        sum[c] += phasemesh::internal::exact_value(v);
+        total += phasemesh::internal::exact_value(v);
+      }
+      const Exact tet = phasemesh::internal::exact_value(
+          phasemesh::signed_volume_3(s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3])));
+      if constexpr (exact) REQUIRE(total == tet);
+      else REQUIRE(std::abs(CGAL::to_double(total) - CGAL::to_double(tet)) <= 1e-12 * CGAL::to_double(tet) + 1e-300);
+    }
+    const Exact box = phasemesh::internal::exact_value(s.size()[0] * s.size()[1] * s.size()[2]);
+    const Exact voxels(double(volume.width() * volume.height() * volume.depth()));
+    for (std::size_t c = 0; c < sum.size(); ++c) {
+      const Exact expected = Exact(double(runs.voxel_counts()[c])) * box / voxels;
+      if constexpr (exact) CHECK(sum[c] == expected);
+      else CHECK(std::abs(CGAL::to_double(sum[c]) - CGAL::to_double(expected)) <= 1e-10 * CGAL::to_double(box));
+    }
+    ++checked;
+  }
+  CHECK(checked == (exact ? exact_subset.size() : 67));
+}
+
+TEMPLATE_TEST_CASE("category volumes equal a voxel-by-voxel decomposition on random tetrahedra",
+                   "[volume3][brute]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  using FT = typename K::FT;
+  using Exact = phasemesh::internal::Exact_value_type<FT>;
+  using Point = typename K::Point_3;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<FT>::Is_exact::value;
+  std::mt19937 random(7);
+  // A 12 x 10 x 9 volume of three categories in blobs, voxels 1.5 x 1 x 0.5.
+  std::vector<std::uint32_t> categories(12 * 10 * 9);
+  for (std::size_t k = 0; k < 9; ++k)
+    for (std::size_t j = 0; j < 10; ++j)
+      for (std::size_t i = 0; i < 12; ++i)
+        categories[i + 12 * (j + 10 * k)] = (i * i + j * 3 + k * k) % 7 < 3 ? 0 : (i + j + k) % 4 == 0 ? 1 : 2;
+  Label_volume_3 volume(12, 10, 9, categories);
+  volume.set_physical_size(18, 10, 4.5);
+  const phasemesh::Voxel_runs_3 runs(volume);
+  std::uniform_int_distribution<int> grid(0, 36); // coordinates on a 1/4-voxel lattice, some on voxel planes
+  auto coordinate = [&](double size) { return FT(grid(random)) * FT(size) / FT(36); };
+  int tested = 0;
+  while (tested < (exact ? 12 : 60)) {
+    Point p[4];
+    for (auto& q : p) q = Point(coordinate(18), coordinate(10), coordinate(4.5));
+    if (K().orientation_3_object()(p[0], p[1], p[2], p[3]) != CGAL::POSITIVE) continue;
+    ++tested;
+    std::vector<std::pair<std::uint32_t, FT>> fast;
+    phasemesh::category_volumes_3(runs, p[0], p[1], p[2], p[3], fast);
+    // The oracle: one box per voxel, each clipped in full (no short cut).
+    std::vector<Exact> slow(3, Exact(0));
+    for (std::size_t k = 0; k < 9; ++k)
+      for (std::size_t j = 0; j < 10; ++j)
+        for (std::size_t i = 0; i < 12; ++i) {
+          std::array<phasemesh::internal::Point_ft<Exact>, 4> t;
+          const Exact scale[3] = {Exact(12) / Exact(18), Exact(1), Exact(2)};
+          for (int v = 0; v < 4; ++v) {
+            t[v].x[0] = phasemesh::internal::exact_value(p[v].x()) * scale[0];
+            t[v].x[1] = phasemesh::internal::exact_value(p[v].y()) * scale[1];
+            t[v].x[2] = phasemesh::internal::exact_value(p[v].z()) * scale[2];
+          }
+          phasemesh::internal::Tetrahedron_box_clipper<Exact> clipper(t);
+          const Exact lo[3] = {Exact(double(i)), Exact(double(j)), Exact(double(k))};
+          const Exact hi[3] = {Exact(double(i + 1)), Exact(double(j + 1)), Exact(double(k + 1))};
+          slow[volume.category(i, j, k)] += clipper.box_volume_6(lo, hi, false) * Exact(0.75) / Exact(6);
+        }
+    std::vector<Exact> got(3, Exact(0));
+    for (const auto& [c, v] : fast) got[c] = phasemesh::internal::exact_value(v);
+    const double tet = CGAL::to_double(phasemesh::signed_volume_3(p[0], p[1], p[2], p[3]));
+    for (int c = 0; c < 3; ++c) {
+      if constexpr (exact) CHECK(got[c] == slow[c]);
+      else CHECK(std::abs(CGAL::to_double(got[c]) - CGAL::to_double(slow[c])) <= 1e-12 * tet);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("3D energies and legality", "[energy3]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  using Point = typename K::Point_3;
+  // The regular tetrahedron on alternate corners of a cube.
+  const Point a(0, 0, 0), b(1, 1, 0), c(1, 0, 1), d(0, 1, 1);
+  REQUIRE(CGAL::to_double(phasemesh::signed_volume_3(a, c, b, d)) > 0);
+  const phasemesh::Oof3d_shape_energy_3 oof3d;
+  const phasemesh::Quality_shape_energy_3 quality;
+  CHECK(std::abs(oof3d(a, c, b, d)) < 1e-12);
+  CHECK(std::abs(quality(a, c, b, d)) < 1e-12);
+  for (double angle : phasemesh::dihedral_angles_3(a, c, b, d)) CHECK(std::abs(angle - 70.528779365509308) < 1e-9);
+  // A corner tetrahedron of the cube: faces of unequal areas, so (1 - E)^2 < q.
+  const Point o(0, 0, 0), x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  const double e = oof3d(o, x, y, z), q = 1 - quality(o, x, y, z);
+  CHECK(e > 0);
+  CHECK((1 - e) * (1 - e) < q);
+  // An isosceles tetrahedron (opposite edges equal, so four congruent faces): (1 - E)^2 = q.
+  const Point i0(0, 0, 0), i1(2, 1, 0), i2(2, 0, 1.5), i3(0, 1, 1.5);
+  const Point* iso[4] = {&i0, &i1, &i2, &i3};
+  if (CGAL::to_double(phasemesh::signed_volume_3(i0, i1, i2, i3)) < 0) std::swap(iso[1], iso[2]);
+  const double ei = oof3d(*iso[0], *iso[1], *iso[2], *iso[3]), qi = 1 - quality(*iso[0], *iso[1], *iso[2], *iso[3]);
+  CHECK(std::abs((1 - ei) * (1 - ei) - qi) < 1e-12);
+  // Effective energy, with OOF3D's short cuts.
+  CHECK(phasemesh::effective_energy_3(1.0, 0.75, 0.4) == 0.25);
+  CHECK(phasemesh::effective_energy_3(0.0, 0.75, 0.4) == 0.4);
+  CHECK(std::abs(phasemesh::effective_energy_3(0.3, 0.5, 0.2) - (0.3 * 0.5 + 0.7 * 0.2)) < 1e-15);
+  // Legality: positive volume, no flat face, no flat dihedral angle.
+  CHECK(!phasemesh::is_illegal_tetrahedron(o, x, y, z));
+  CHECK(phasemesh::is_illegal_tetrahedron(o, y, x, z));                     // inverted
+  CHECK(phasemesh::is_illegal_tetrahedron(o, x, y, Point(0.5, 0.5, 0)));   // flat
+  CHECK(oof3d(o, y, x, z) > 1);
+}
+
+TEMPLATE_TEST_CASE("3D skeletons: the reader refuses what is not a skeleton; JSON round trip", "[skeleton3][io]",
+                   PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  const nlohmann::json base = read_json(reference_3("oneedge.skel")); // the 1x1x1 cube after one split: 9 nodes, 8 tets
+  auto read = [&](const nlohmann::json& j) { return phasemesh::read_skeleton_3_json_text<K>(j.dump()); };
+  const Skeleton_3<K> ok = read(base);
+  CHECK(ok.number_of_elements() == 8);
+  CHECK(phasemesh::check_skeleton_3(ok).problem == "");
+  {
+    nlohmann::json j = base; // a hole
+    j["elements"].erase(j["elements"].begin());
+    CHECK_THROWS_AS(read(j), phasemesh::Format_error);
+  }
+  {
+    nlohmann::json j = base; // one element twice
+    j["elements"].push_back(j["elements"][0]);
+    CHECK_THROWS_AS(read(j), phasemesh::Format_error);
+  }
+  {
+    nlohmann::json j = base; // an inverted element
+    std::swap(j["elements"][0][0], j["elements"][0][1]);
+    CHECK_THROWS_AS(read(j), phasemesh::Format_error);
+  }
+  {
+    nlohmann::json j = base; // an unused node
+    j["nodes"].push_back({0.5, 0.5, 0.5});
+    CHECK_THROWS_AS(read(j), phasemesh::Format_error);
+    CHECK_NOTHROW(phasemesh::read_skeleton_3_json_text<K>(j.dump(), nullptr, phasemesh::Skeleton_reading::raw));
+  }
+  {
+    nlohmann::json j = base; // a node outside the box, a bad index, a repeated node, no elements
+    nlohmann::json outside = j, index = j, repeated = j, empty = j;
+    outside["nodes"][0] = {-1, 0, 0};
+    index["elements"][0][0] = 99;
+    repeated["elements"][0][1] = repeated["elements"][0][0];
+    empty["elements"] = nlohmann::json::array();
+    CHECK_THROWS_AS(read(outside), phasemesh::Format_error);
+    CHECK_THROWS_AS(read(index), phasemesh::Format_error);
+    CHECK_THROWS_AS(read(repeated), phasemesh::Format_error);
+    CHECK_THROWS_AS(read(empty), phasemesh::Format_error);
+  }
+  // Round trip with groups and selections (base_skel_refine holds them all).
+  phasemesh::Skeleton_3_file_info info;
+  const Skeleton_3<K> s = phasemesh::read_skeleton_3_json<K>(reference_3("base_skel_refine"), &info);
+  CHECK(!s.groups().element_groups.empty());
+  CHECK(!s.groups().selected_segments.empty());
+  std::ostringstream text;
+  phasemesh::write_skeleton_3_json(text, s, &info);
+  phasemesh::Skeleton_3_file_info again_info;
+  const Skeleton_3<K> again = phasemesh::read_skeleton_3_json_text<K>(text.str(), &again_info);
+  CHECK(again.elements() == s.elements());
+  bool same = again.number_of_nodes() == s.number_of_nodes();
+  for (std::uint32_t n = 0; same && n < s.number_of_nodes(); ++n) same = again.point(n) == s.point(n);
+  CHECK(same);
+  CHECK(again.groups().element_groups == s.groups().element_groups);
+  CHECK(again.groups().face_groups == s.groups().face_groups);
+  CHECK(again.groups().segment_groups == s.groups().segment_groups);
+  CHECK(again.groups().node_groups == s.groups().node_groups);
+  CHECK(again.groups().selected_faces == s.groups().selected_faces);
+  CHECK(again.groups().face_boundaries == s.groups().face_boundaries);
+  CHECK(again_info.microstructure["category_map"] == info.microstructure["category_map"]);
+  // A copy is a separate skeleton with the same content and properties.
+  Skeleton_3<K> copy = s;
+  copy.set_pinned(3, true);
+  CHECK(!s.pinned(3));
+  CHECK(copy.elements() == s.elements());
+  CHECK(phasemesh::check_skeleton_3(copy).problem == "");
+}
