@@ -25,8 +25,10 @@
 #include <CGAL/number_utils.h>
 
 #include <array>
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <limits>
 
 namespace phasemesh {
 
@@ -54,6 +56,23 @@ constexpr int tetrahedron_edges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3},
 
 inline double signed_volume_double(const std::array<Vec3, 4>& p) {
   return dot(p[1] - p[0], cross(p[2] - p[0], p[3] - p[0])) / 6.0;
+}
+
+/// The cosines of the six dihedral angles, at the edges in VTK's order; NaN
+/// where a face is degenerate.
+inline std::array<double, 6> dihedral_cosines(const std::array<Vec3, 4>& p) {
+  std::array<double, 6> cosines{};
+  for (int e = 0; e < 6; ++e) {
+    const int a = tetrahedron_edges[e][0], b = tetrahedron_edges[e][1];
+    int c = -1, d = -1;
+    for (int k = 0; k < 4; ++k)
+      if (k != a && k != b) (c < 0 ? c : d) = k;
+    const Vec3 axis = p[b] - p[a];
+    const Vec3 nc = cross(axis, p[c] - p[a]), nd = cross(axis, p[d] - p[a]);
+    const double denominator = std::sqrt(dot(nc, nc) * dot(nd, nd));
+    cosines[e] = denominator > 0 ? dot(nc, nd) / denominator : std::numeric_limits<double>::quiet_NaN();
+  }
+  return cosines;
 }
 
 } // namespace internal
@@ -118,18 +137,10 @@ inline double effective_energy_3(double alpha, double homogeneity, double shape_
 /// VTK's order (doc/method_3.md section 3).
 template <class Point>
 std::array<double, 6> dihedral_angles_3(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
-  using namespace internal;
-  const auto p = tetrahedron_doubles(p0, p1, p2, p3);
+  const std::array<double, 6> cosines = internal::dihedral_cosines(internal::tetrahedron_doubles(p0, p1, p2, p3));
   std::array<double, 6> angles{};
   for (int e = 0; e < 6; ++e) {
-    const int a = tetrahedron_edges[e][0], b = tetrahedron_edges[e][1];
-    int c = -1, d = -1;
-    for (int k = 0; k < 4; ++k)
-      if (k != a && k != b) (c < 0 ? c : d) = k;
-    const Vec3 axis = p[b] - p[a];
-    const Vec3 nc = cross(axis, p[c] - p[a]), nd = cross(axis, p[d] - p[a]);
-    const double denominator = std::sqrt(dot(nc, nc) * dot(nd, nd));
-    const double cosine = denominator > 0 ? dot(nc, nd) / denominator : 1.0;
+    const double cosine = std::isnan(cosines[e]) ? 1.0 : cosines[e]; // a degenerate face: 0 degrees
     angles[e] = std::acos(std::max(-1.0, std::min(1.0, cosine))) * 180.0 / M_PI;
   }
   return angles;
@@ -149,18 +160,9 @@ bool is_illegal_tetrahedron(const Point& p0, const Point& p1, const Point& p2, c
       const double cos2 = uu > 0 && vv > 0 ? uv * uv / (uu * vv) : 1.0;
       if (std::abs(1.0 - cos2) <= 2 * DBL_EPSILON) return true;
     }
-  for (int e = 0; e < 6; ++e) {
-    const int a = tetrahedron_edges[e][0], b = tetrahedron_edges[e][1];
-    int c = -1, d = -1;
-    for (int k = 0; k < 4; ++k)
-      if (k != a && k != b) (c < 0 ? c : d) = k;
-    const Vec3 axis = p[b] - p[a];
-    const Vec3 nc = cross(axis, p[c] - p[a]), nd = cross(axis, p[d] - p[a]);
-    const double denominator = std::sqrt(dot(nc, nc) * dot(nd, nd));
-    if (!(denominator > 0)) return true;
-    const double cosine = dot(nc, nd) / denominator;
-    if (std::abs(1.0 - cosine) <= DBL_EPSILON || std::abs(1.0 + cosine) <= DBL_EPSILON) return true;
-  }
+  for (double cosine : dihedral_cosines(p))
+    if (std::isnan(cosine) || std::abs(1.0 - cosine) <= DBL_EPSILON || std::abs(1.0 + cosine) <= DBL_EPSILON)
+      return true;
   return false;
 }
 

@@ -23,6 +23,21 @@ namespace phasemesh {
 /// The largest number of categories an image may have.
 constexpr std::size_t max_categories = std::size_t(1) << 16;
 
+namespace internal {
+/// One more than the largest of `categories` (1 if empty). Throws
+/// Invalid_parameter if a category is not below max_categories.
+inline std::size_t checked_number_of_categories(const std::vector<std::uint32_t>& categories) {
+  std::uint32_t top = 0;
+  for (std::uint32_t c : categories) top = std::max(top, c);
+  if (std::size_t(top) >= max_categories) {
+    std::ostringstream s;
+    s << "category " << top << " is out of range: at most " << max_categories << " categories are supported";
+    throw Invalid_parameter(s.str());
+  }
+  return std::size_t(top) + 1;
+}
+} // namespace internal
+
 /// A label image: width() x height() pixel categories and a physical size.
 /// Model of ImageSamplingTraits.
 class Label_image {
@@ -49,15 +64,7 @@ public:
         << " categories, got " << categories_.size();
       throw Invalid_parameter(s.str());
     }
-    Category top = 0;
-    for (Category c : categories_) top = std::max(top, c);
-    if (std::size_t(top) >= max_categories) {
-      std::ostringstream s;
-      s << "category " << top << " is out of range: at most " << max_categories
-        << " categories are supported";
-      throw Invalid_parameter(s.str());
-    }
-    number_of_categories_ = std::size_t(top) + 1;
+    number_of_categories_ = internal::checked_number_of_categories(categories_);
     physical_width_ = double(width);
     physical_height_ = double(height);
   }

@@ -62,14 +62,7 @@ public:
         << " categories, got " << categories_.size();
       throw Invalid_parameter(s.str());
     }
-    Category top = 0;
-    for (Category c : categories_) top = std::max(top, c);
-    if (std::size_t(top) >= max_categories) {
-      std::ostringstream s;
-      s << "category " << top << " is out of range: at most " << max_categories << " categories are supported";
-      throw Invalid_parameter(s.str());
-    }
-    number_of_categories_ = std::size_t(top) + 1;
+    number_of_categories_ = internal::checked_number_of_categories(categories_);
     size_[0] = double(nx);
     size_[1] = double(ny);
     size_[2] = double(nz);
