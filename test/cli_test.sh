@@ -564,5 +564,54 @@ assert n == m and n in (41 * 41, 42 * 42), (n, m)
 PY
 then ok; else bad "concurrent runs mixed their outputs"; fi
 
+# --- 3D: grid3d, refine3d, stats3d -----------------------------------------
+v3="$data/oof3d/5color_stack.tif"
+out=$("$tool" grid3d "$v3" --nx 4 --ny 4 --nz 4 -o "$work/g3.json" -o "$work/g3.vtu" -o "$work/g3.msh" -o "$work/g3.inp" 2>"$work/err")
+if [ $? -eq 0 ] && [ ! -s "$work/err" ] && "$python" - "$out" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+assert s["nodes"] == 125 and s["tetrahedra"] == 320 and s["illegal"] == 0, s
+assert abs(s["min_dihedral_deg"] - 54.7356103172) < 1e-9 and abs(s["max_dihedral_deg"] - 90) < 1e-9, s
+PY
+then ok; else bad "grid3d: $out $(cat "$work/err")"; fi
+if "$python" "$testdir/check_mesh_files.py" "$work/g3.vtu" 125 tetra=320 && \
+   "$python" "$testdir/check_mesh_files.py" "$work/g3.msh" 125 tetra=320 triangle=192 && \
+   "$python" "$testdir/check_mesh_files.py" "$work/g3.inp" 125 tetra=320 && \
+   "$python" - "$work/g3.msh" "$work/g3.inp" "$work/g3.vtu" <<'PY'
+import sys, meshio
+msh, inp, vtu = (meshio.read(p) for p in sys.argv[1:])
+assert {"category_0", "category_4", "Xmin", "Zmax"} <= set(msh.field_data), msh.field_data.keys()
+assert {"category_0", "category_4"} <= set(inp.cell_sets) and {"Xmin", "Zmax"} <= set(inp.point_sets), inp.point_sets.keys()
+assert len(inp.point_sets["Xmin"]) == 25
+assert set(vtu.cell_data) >= {"category", "homogeneity", "shape_energy"}, vtu.cell_data.keys()
+PY
+then ok; else bad "3D output files"; fi
+out=$("$tool" refine3d --volume "$data/oof3d/5color_slices" --skeleton "$work/g3.json" --targets heterogeneous:0.9 \
+      -o "$work/r3.json" -o "$work/r3.vtu" 2>"$work/err")
+if [ $? -eq 0 ] && "$python" - "$out" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+assert s["nodes"] == 485 and s["tetrahedra"] == 1939 and s["illegal"] == 0, s
+assert s["homogeneity_index"] > 0.91, s
+PY
+then ok; else bad "refine3d: $out $(cat "$work/err")"; fi
+if "$python" "$testdir/check_mesh_files.py" "$work/r3.vtu" 485 tetra=1939; then ok; else bad "refine3d output"; fi
+out=$("$tool" stats3d --volume "$data/oof3d/categories_5color_6070737caf.json" --skeleton "$work/r3.json" --csv "$work/r3.csv")
+if [ $? -eq 0 ] && [ "$(wc -l < "$work/r3.csv")" -eq 1940 ]; then ok; else bad "stats3d: $out"; fi
+for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
+            "grid3d $v3 --nx 4 --ny 4 --nz 4 --arrangement liberal -o $work/bad3.json" \
+            "grid3d $data/small.ppm $data/two_circles.png --nx 2 --ny 2 --nz 2 -o $work/bad3.json" \
+            "refine3d --volume $v3 --skeleton $work/g3.json --targets bogus -o $work/bad3.json" \
+            "refine3d --volume $v3 --skeleton $work/g3.json --targets element-group:none -o $work/bad3.json" \
+            "refine3d --volume $v3 --skeleton $work/g3.json --criterion min-volume:x:voxel -o $work/bad3.json" \
+            "refine3d --volume $data/small.ppm --skeleton $work/g3.json -o $work/bad3.json" \
+            "refine3d --volume $v3 --skeleton $work/g3.vtu -o $work/bad3.json" \
+            "refine3d --volume $v3 --skeleton $work/g3.json -o $work/g3.json"; do
+  # shellcheck disable=SC2086
+  "$tool" $args >/dev/null 2>"$work/err"
+  st=$?
+  if [ $st -ne 0 ] && [ "$(wc -l < "$work/err")" -eq 1 ] && [ ! -e "$work/bad3.json" ]; then ok; else bad "3D refusal ($st): $args: $(cat "$work/err")"; fi
+done
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

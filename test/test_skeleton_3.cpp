@@ -1,7 +1,8 @@
 // 3D skeletons (doc/skeleton_3.md): volumes read from TIFF pages, slices and
 // raw category maps; OOF3D's grid (CHK3D-1); check_skeleton_3; exact category
 // volumes over every OOF3D reference skeleton (CHK3D-2) and against a
-// per-voxel decomposition; energies and legality; the JSON format.
+// per-voxel decomposition; energies and legality; the JSON format; Refine
+// against OOF3D's refinement results (CHK3D-3).
 #include "test_support.h"
 
 #include <phasemesh/category_volumes_3.h>
@@ -10,6 +11,7 @@
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
 #include <phasemesh/is_valid_skeleton_3.h>
+#include <phasemesh/refine_3.h>
 
 #include <catch2/catch.hpp>
 
@@ -20,6 +22,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace {
 
@@ -387,4 +390,198 @@ TEMPLATE_TEST_CASE("3D skeletons: the reader refuses what is not a skeleton; JSO
   CHECK(!s.pinned(3));
   CHECK(copy.elements() == s.elements());
   CHECK(phasemesh::check_skeleton_3(copy).problem == "");
+}
+
+namespace {
+
+using Key_3 = std::array<std::array<double, 3>, 4>;
+
+template <class K>
+Key_3 tetrahedron_key(const Skeleton_3<K>& s, const std::array<std::uint32_t, 4>& t) {
+  Key_3 k;
+  for (int i = 0; i < 4; ++i) {
+    const auto& p = s.point(t[i]);
+    k[i] = {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
+  }
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+/// For element e of `start`, refined into `ours` and (by OOF3D) `theirs`:
+/// the alternatives of its signature (the edges whose midpoints are nodes of
+/// `ours`), their mean effective energies, and which alternative each result
+/// holds (-1 if none, or no marked edge).
+template <class K>
+std::tuple<std::vector<double>, int, int> refinement_choices(const Skeleton_3<K>& start, std::uint32_t e,
+                                                             const phasemesh::Voxel_runs_3& runs, double alpha,
+                                                             const std::set<std::array<double, 3>>& our_nodes,
+                                                             const std::set<Key_3>& ours, const std::set<Key_3>& theirs) {
+  using Point = typename K::Point_3;
+  auto coordinates = [](const Point& q) {
+    return std::array<double, 3>{CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z())};
+  };
+  const auto& t = start.element(e);
+  std::array<Point, 10> p;
+  for (int c = 0; c < 4; ++c) p[c] = start.point(t[c]);
+  int signature = 0;
+  for (int k = 0; k < 6; ++k) {
+    const Point &a = p[phasemesh::internal::tetrahedron_edges[k][0]], &b = p[phasemesh::internal::tetrahedron_edges[k][1]];
+    p[4 + k] = Point(a.x() + (b.x() - a.x()) / 2, a.y() + (b.y() - a.y()) / 2, a.z() + (b.z() - a.z()) / 2);
+    if (our_nodes.count(coordinates(p[4 + k]))) signature |= 1 << k;
+  }
+  std::vector<double> energy;
+  int our_choice = -1, their_choice = -1;
+  if (signature == 0) return {energy, our_choice, their_choice};
+  const auto& rule = phasemesh::internal::rule_3_signatures[signature];
+  for (int a = 0; a < rule.count; ++a) {
+    const auto& alt = phasemesh::internal::rule_3_alternatives[rule.first + a];
+    double sum = 0;
+    bool in_ours = !alt.deadlock, in_theirs = !alt.deadlock;
+    for (int c = 0; c < alt.children && !alt.deadlock; ++c) {
+      const auto& l = phasemesh::internal::rule_3_children[alt.first_child + c];
+      const auto h = phasemesh::homogeneity_3(runs, p[l[0]], p[l[1]], p[l[2]], p[l[3]]);
+      sum += phasemesh::effective_energy_3(alpha, h.homogeneity,
+                                           phasemesh::Oof3d_shape_energy_3()(p[l[0]], p[l[1]], p[l[2]], p[l[3]]));
+      Key_3 k = {coordinates(p[l[0]]), coordinates(p[l[1]]), coordinates(p[l[2]]), coordinates(p[l[3]])};
+      std::sort(k.begin(), k.end());
+      in_ours = in_ours && ours.count(k);
+      in_theirs = in_theirs && theirs.count(k);
+    }
+    energy.push_back(sum / alt.children);
+    if (in_ours && our_choice < 0) our_choice = a;
+    if (in_theirs && their_choice < 0) their_choice = a;
+  }
+  return {energy, our_choice, their_choice};
+}
+
+struct Refine_3_case {
+  const char* result;
+  phasemesh::Refinement_targets_3 targets;
+  phasemesh::Refinement_criterion_3 criterion;
+  double alpha;
+};
+
+} // namespace
+
+TEMPLATE_TEST_CASE("CHK3D-3: Refine reproduces OOF3D's 1x1x1 cases index for index", "[refine3][oof3d][chk3d3]",
+                   PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  // OOF3D's start: a new 1 x 1 x 1 'moderate' skeleton on a 1 x 1 x 1 box of
+  // 10^3 voxels in one category; the segments selected before Refine.
+  Label_volume_3 volume(10, 10, 10, std::vector<std::uint32_t>(1000, 0));
+  volume.set_physical_size(1, 1, 1);
+  const phasemesh::Voxel_runs_3 runs(volume);
+  Skeleton_3<K> cube;
+  phasemesh::make_grid_skeleton_3(cube, volume, 1, 1, 1);
+  const std::vector<std::pair<std::string, std::vector<std::array<std::uint32_t, 2>>>> cases = {
+      {"oneedge.skel", {{7, 1}}},
+      {"twoedgeadj.skel", {{7, 4}, {7, 1}}},
+      {"twoedgeopp.skel", {{7, 4}, {1, 2}}},
+      {"threeedgetri.skel", {{1, 2}, {1, 7}, {7, 2}}},
+      {"zigzag.skel", {{1, 7}, {7, 2}, {2, 4}}},
+      {"threeedgenode.skel", {{7, 4}, {7, 2}, {7, 1}}},
+      {"tet4edges1.skel", {{1, 2}, {7, 1}, {7, 2}, {1, 4}}},
+      {"tet4edges2.skel", {{1, 4}, {2, 4}, {7, 2}, {1, 7}}},
+      {"fiveedges.skel", {{1, 2}, {7, 1}, {2, 4}, {7, 4}, {7, 2}}},
+      {"sixedges.skel", {{1, 2}, {7, 1}, {2, 4}, {7, 4}, {7, 2}, {1, 4}}}};
+  for (const auto& [name, segments] : cases) {
+    INFO(name);
+    Skeleton_3<K> s = cube;
+    s.groups().selected_segments = segments;
+    phasemesh::refine_3(s, runs, phasemesh::parameters::refinement_targets(phasemesh::Refinement_targets_3::selected_segments()));
+    const Skeleton_3<K> expected = phasemesh::read_skeleton_3_json<K>(reference_3(name));
+    CHECK(s.elements() == expected.elements());
+    bool same_points = s.number_of_nodes() == expected.number_of_nodes();
+    for (std::uint32_t n = 0; same_points && n < s.number_of_nodes(); ++n) same_points = s.point(n) == expected.point(n);
+    CHECK(same_points);
+    CHECK(phasemesh::check_skeleton_3(s).problem == "");
+    // The selected segments are now the halves of the ones selected before.
+    CHECK(s.groups().selected_segments.size() == 2 * segments.size());
+  }
+}
+
+TEMPLATE_TEST_CASE("CHK3D-3: Refine on OOF3D's 4x4x4 5color skeleton", "[refine3][oof3d][chk3d3]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  using T = phasemesh::Refinement_targets_3;
+  using C = phasemesh::Refinement_criterion_3;
+  using U = phasemesh::Length_unit_3;
+  phasemesh::Skeleton_3_file_info info;
+  const Skeleton_3<K> base = phasemesh::read_skeleton_3_json<K>(reference_3("base_skel_refine"), &info);
+  const Label_volume_3 volume = category_map_of(info, base);
+  const phasemesh::Voxel_runs_3 runs(volume);
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  // Index for index: cases where no two alternatives of an element tie.
+  std::vector<Refine_3_case> index_for_index = {
+      {"refine_4False", T::all_elements(), C::minimum_volume(50, U::fractional), 0.3},
+      {"refine_10False", T::element_group("egroup"), C::minimum_volume(50, U::voxel), 0.3},
+      {"refine_20True", T::selected_segments(), C::unconditionally(), 0.5},
+      {"refine_24True", T::segment_group("sgroup"), C::unconditionally(), 0.5},
+      {"refine_28True", T::selected_faces(), C::unconditionally(), 0.5},
+      {"refine_32True", T::face_group("fgroup"), C::unconditionally(), 0.3}};
+  // Under Epeck (exact category volumes, slower) three of them.
+  if (exact) index_for_index = {index_for_index[0], index_for_index[2], index_for_index[4]};
+  for (const auto& c : index_for_index) {
+    INFO(c.result);
+    Skeleton_3<K> s = base;
+    phasemesh::refine_3(s, runs, phasemesh::parameters::refinement_targets(c.targets).refinement_criterion(c.criterion).alpha(c.alpha));
+    const Skeleton_3<K> expected = phasemesh::read_skeleton_3_json<K>(reference_3(c.result));
+    CHECK(s.elements() == expected.elements());
+    bool same_points = s.number_of_nodes() == expected.number_of_nodes();
+    for (std::uint32_t n = 0; same_points && n < s.number_of_nodes(); ++n) same_points = s.point(n) == expected.point(n);
+    CHECK(same_points);
+    CHECK(phasemesh::check_skeleton_3(s).problem == "");
+  }
+  // Where an element's alternatives give children of exactly equal energy
+  // (the grid's symmetry: the octahedron of the 8-child rule often has three
+  // equal diagonals), OOF3D's choice among them follows its round-off. The
+  // test: the same nodes index for index, the same number of elements, and
+  // wherever an element is cut otherwise than by OOF3D, the two choices'
+  // mean energies agree to 1e-12 (ties); no element is cut in a way that is
+  // not one of its alternatives.
+  std::vector<Refine_3_case> ties = {{"refine_1True", T::all_elements(), C::unconditionally(), 0.3},
+                                     {"refine_2True", T::all_elements(), C::minimum_volume(10, U::voxel), 0.3},
+                                     {"refine_5True", T::heterogeneous_elements(1.0), C::unconditionally(), 0.5},
+                                     {"refine_6True", T::heterogeneous_elements(1.0), C::minimum_volume(10, U::voxel), 0.3},
+                                     {"refine_9True", T::element_group("egroup"), C::unconditionally(), 0.5},
+                                     {"refine_13True", T::all_elements(), C::unconditionally(), 0.5}};
+  if (exact) ties.clear();
+  for (const auto& c : ties) {
+    INFO(c.result);
+    Skeleton_3<K> s = base;
+    phasemesh::refine_3(s, runs, phasemesh::parameters::refinement_targets(c.targets).refinement_criterion(c.criterion).alpha(c.alpha));
+    const Skeleton_3<K> expected = phasemesh::read_skeleton_3_json<K>(reference_3(c.result));
+    REQUIRE(s.number_of_nodes() == expected.number_of_nodes());
+    REQUIRE(s.number_of_elements() == expected.number_of_elements());
+    bool same_points = true;
+    std::set<std::array<double, 3>> our_nodes;
+    for (std::uint32_t n = 0; n < s.number_of_nodes(); ++n) {
+      same_points = same_points && s.point(n) == expected.point(n);
+      our_nodes.insert({CGAL::to_double(s.point(n).x()), CGAL::to_double(s.point(n).y()), CGAL::to_double(s.point(n).z())});
+    }
+    CHECK(same_points);
+    CHECK(phasemesh::check_skeleton_3(s).problem == "");
+    std::set<Key_3> ours, theirs;
+    for (const auto& t : s.elements()) ours.insert(tetrahedron_key(s, t));
+    for (const auto& t : expected.elements()) theirs.insert(tetrahedron_key(expected, t));
+    std::size_t differing = 0, refined = 0;
+    for (std::uint32_t e = 0; e < base.number_of_elements(); ++e) {
+      const auto [energy, ours_choice, theirs_choice] = refinement_choices(base, e, runs, c.alpha, our_nodes, ours, theirs);
+      if (energy.empty()) continue;
+      ++refined;
+      REQUIRE(ours_choice >= 0);
+      REQUIRE(theirs_choice >= 0);
+      if (ours_choice != theirs_choice) {
+        ++differing;
+        CHECK(std::abs(energy[ours_choice] - energy[theirs_choice]) <= 1e-12);
+      }
+    }
+    CHECK(refined > 0);
+    CHECK(differing < refined / 3);
+  }
+  // Refusals leave the skeleton as it was.
+  Skeleton_3<K> s = base;
+  CHECK_THROWS_AS(phasemesh::refine_3(s, runs, phasemesh::parameters::refinement_targets(T::element_group("absent"))),
+                  phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::refine_3(s, runs, phasemesh::parameters::alpha(1.5)), phasemesh::Invalid_parameter);
+  CHECK(s.elements() == base.elements());
 }

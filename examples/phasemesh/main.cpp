@@ -8,6 +8,7 @@
 // max_shape_energy, min_angle_deg, max_angle_deg, below_0.9, and seconds spent
 // meshing); on bad input the tool exits with status 1 (2 for bad options) and
 // a one-line reason on stderr, and writes no file.
+#include "commands_3.h"
 #include "tool.h"
 
 #include <phasemesh/auto_skeleton.h>
@@ -722,6 +723,12 @@ int main(int argc, char** argv) {
   using Topology = Topology_command::Which;
   Topology_command split_quads(app, Topology::split_quads), merge_triangles(app, Topology::merge_triangles),
       swap_edges(app, Topology::swap_edges), rationalize(app, Topology::rationalize);
+  Grid3d_command grid3d;
+  grid3d.add_to(app);
+  Refine3d_command refine3d;
+  refine3d.add_to(app);
+  Stats3d_command stats3d;
+  stats3d.add_to(app);
   signals::install();
   try {
     app.parse(argc, argv);

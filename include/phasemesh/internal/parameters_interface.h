@@ -26,6 +26,9 @@ PHASEMESH_add_named_parameter(divider_t, divider, divider)
 PHASEMESH_add_named_parameter(minlength_t, minlength, minlength)
 PHASEMESH_add_named_parameter(rule_set_t, rule_set, rule_set)
 
+// Refinement of 3D skeletons (phasemesh/refine_3.h); refinement_targets and alpha as above
+PHASEMESH_add_named_parameter(refinement_criterion_t, refinement_criterion, refinement_criterion)
+
 // Energies (phasemesh/energy.h)
 PHASEMESH_add_named_parameter(alpha_t, alpha, alpha)
 

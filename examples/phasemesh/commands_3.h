@@ -1,0 +1,322 @@
+// examples/phasemesh/commands_3.h -- the tool's 3D subcommands: grid3d,
+// refine3d and stats3d (doc/method_3.md). The conventions of the 2D ones:
+// -o may repeat (.json, .vtu, .msh, .inp), one JSON summary line on success,
+// a one-line reason and status 1 (2 for bad options) on failure, all outputs
+// written or none.
+#ifndef PHASEMESH_TOOL_COMMANDS_3_H
+#define PHASEMESH_TOOL_COMMANDS_3_H
+
+#include "tool.h"
+
+#include <phasemesh/category_volumes_3.h>
+#include <phasemesh/energy_3.h>
+#include <phasemesh/grid_skeleton_3.h>
+#include <phasemesh/io/fe_mesh_3.h>
+#include <phasemesh/io/read_volume_3.h>
+#include <phasemesh/io/skeleton_3_json.h>
+#include <phasemesh/refine_3.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace phasemesh_tool {
+
+using Skeleton3 = phasemesh::Skeleton_3<Kernel>;
+
+/// The volume options of the 3D subcommands.
+struct Volume_options {
+  std::vector<std::string> paths;
+  bool labels = false;
+  std::optional<double> threshold_grey;
+  std::vector<double> size; // X Y Z, or empty
+  std::size_t max_voxels = phasemesh::default_max_read_pixels;
+
+  void add_to(CLI::App& app, bool positional) {
+    const char* what = "label volume: a multi-page TIFF, a folder of slices, slice files in order, or a raw "
+                       "volume's .json header";
+    if (positional) app.add_option("VOLUME", paths, what)->required();
+    else app.add_option("--volume", paths, what)->required();
+    app.add_flag("--labels", labels, "the grey value of each voxel is its category");
+    app.add_option("--threshold-grey", threshold_grey, "two phases: grey values >= G are category 1, the others 0");
+    app.add_option("--size", size, "physical size X Y Z of the volume (default: 1 unit per voxel)")->expected(3);
+    app.add_option("--max-voxels", max_voxels, "refuse a volume of more voxels than this (default 2^28)");
+  }
+
+  phasemesh::Label_volume_3 read() const {
+    phasemesh::Image_read_options options;
+    options.labels = labels;
+    options.threshold_grey = threshold_grey;
+    options.max_pixels = max_voxels;
+    phasemesh::Label_volume_3 volume = phasemesh::read_label_volume_3(paths, options);
+    if (!size.empty()) volume.set_physical_size(size[0], size[1], size[2]);
+    return volume;
+  }
+};
+
+inline void write_skeleton_3(const std::string& extension, std::ostream& out, const Skeleton3& s,
+                             const phasemesh::Skeleton_3_file_info* info) {
+  if (extension == "json") phasemesh::write_skeleton_3_json(out, s, info);
+  else if (extension == "vtu") phasemesh::write_vtu_3(out, s);
+  else if (extension == "msh") phasemesh::write_gmsh_3(out, s);
+  else if (extension == "inp") phasemesh::write_abaqus_3(out, s);
+}
+
+/// The summary line of a 3D skeleton (elements' category and homogeneity
+/// written): counts, the volume-weighted homogeneity index over the legal
+/// tetrahedra, OOF3D's shape energy, the dihedral angles.
+inline nlohmann::ordered_json summary_3(const Skeleton3& s, double seconds) {
+  double volume = 0, weighted = 0, shape_sum = 0, shape_max = -std::numeric_limits<double>::infinity();
+  double min_dihedral = 180, max_dihedral = 0;
+  std::size_t illegal = 0;
+  for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+    const auto& t = s.element(e);
+    const auto &p0 = s.point(t[0]), &p1 = s.point(t[1]), &p2 = s.point(t[2]), &p3 = s.point(t[3]);
+    const double energy = phasemesh::Oof3d_shape_energy_3()(p0, p1, p2, p3);
+    shape_sum += energy;
+    shape_max = std::max(shape_max, energy);
+    for (double a : phasemesh::dihedral_angles_3(p0, p1, p2, p3)) {
+      min_dihedral = std::min(min_dihedral, a);
+      max_dihedral = std::max(max_dihedral, a);
+    }
+    if (phasemesh::is_illegal_tetrahedron(p0, p1, p2, p3)) {
+      ++illegal;
+      continue;
+    }
+    const double v = CGAL::to_double(phasemesh::signed_volume_3(p0, p1, p2, p3));
+    volume += v;
+    weighted += v * s.homogeneity(e);
+  }
+  nlohmann::ordered_json j;
+  j["nodes"] = s.number_of_nodes();
+  j["tetrahedra"] = s.number_of_elements();
+  j["illegal"] = illegal;
+  j["homogeneity_index"] = volume > 0 ? weighted / volume : 0.0;
+  j["mean_shape_energy"] = s.number_of_elements() ? shape_sum / double(s.number_of_elements()) : 0.0;
+  j["max_shape_energy"] = shape_max;
+  j["min_dihedral_deg"] = min_dihedral;
+  j["max_dihedral_deg"] = max_dihedral;
+  j["seconds"] = seconds;
+  return j;
+}
+
+/// A 3D skeleton file and the volume it was made on (which must have its
+/// voxel counts; it takes the skeleton's physical size).
+struct Skeleton_3_input {
+  Skeleton3 skeleton;
+  phasemesh::Skeleton_3_file_info info;
+  std::optional<phasemesh::Label_volume_3> volume;
+
+  static Skeleton_3_input read(const std::string& path, const Volume_options& options) {
+    Skeleton_3_input in;
+    in.skeleton = phasemesh::read_skeleton_3_json<Kernel>(path, &in.info);
+    in.volume = options.read();
+    const auto& v = *in.volume;
+    const auto& n = in.info.isize;
+    if (n[0] != 0 && (n[0] != v.width() || n[1] != v.height() || n[2] != v.depth()))
+      throw phasemesh::Invalid_parameter("the skeleton was made on a " + std::to_string(n[0]) + " x " +
+                                         std::to_string(n[1]) + " x " + std::to_string(n[2]) + " voxel volume, but " +
+                                         options.paths[0] + " has " + std::to_string(v.width()) + " x " +
+                                         std::to_string(v.height()) + " x " + std::to_string(v.depth()) + " voxels");
+    const auto& size = in.skeleton.size();
+    in.volume->set_physical_size(size[0], size[1], size[2]);
+    return in;
+  }
+};
+
+inline nlohmann::json microstructure_of(const phasemesh::Label_volume_3& v) {
+  nlohmann::json ms;
+  ms["size"] = {v.physical_width(), v.physical_height(), v.physical_depth()};
+  ms["isize"] = {v.width(), v.height(), v.depth()};
+  if (!v.category_names().empty()) {
+    nlohmann::json groups;
+    for (std::size_t c = 0; c < v.category_names().size(); ++c) groups[std::to_string(c)] = {v.category_names()[c]};
+    ms["groups_of_category"] = groups;
+  }
+  return ms;
+}
+
+struct Grid3d_command {
+  Volume_options volume;
+  Outputs outputs{{"json", "vtu", "msh", "inp"}};
+  std::size_t nx = 0, ny = 0, nz = 0;
+  std::string arrangement = "moderate";
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("grid3d", "a regular grid of cubes cut into five tetrahedra (OOF3D's TetraSkeleton)");
+    volume.add_to(*c, true);
+    c->add_option("--nx", nx, "number of cubes along x")->required();
+    c->add_option("--ny", ny, "number of cubes along y")->required();
+    c->add_option("--nz", nz, "number of cubes along z")->required();
+    c->add_option("--arrangement", arrangement, "moderate (default) or middling");
+    outputs.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    if (arrangement != "moderate" && arrangement != "middling")
+      throw phasemesh::Invalid_parameter("unknown --arrangement '" + arrangement + "': use moderate or middling");
+    outputs.check(volume.paths);
+    const phasemesh::Label_volume_3 v = volume.read();
+    const auto start = std::chrono::steady_clock::now();
+    Skeleton3 s;
+    phasemesh::make_grid_skeleton_3(s, v, nx, ny, nz,
+                                    phasemesh::parameters::arrangement(arrangement == "middling"
+                                                                           ? phasemesh::Arrangement::middling
+                                                                           : phasemesh::Arrangement::moderate));
+    phasemesh::update_homogeneity_3(s, phasemesh::Voxel_runs_3(v));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    phasemesh::Skeleton_3_file_info info;
+    info.microstructure = microstructure_of(v);
+    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, s, &info); });
+    std::cout << summary_3(s, seconds).dump() << std::endl;
+  }
+};
+
+/// --criterion unconditional | min-volume:T:UNIT | min-length:T:UNIT | min-area:T:UNIT
+inline phasemesh::Refinement_criterion_3 criterion_of(const std::string& text) {
+  using C = phasemesh::Refinement_criterion_3;
+  if (text == "unconditional") return C::unconditionally();
+  const std::size_t a = text.find(':'), b = a == std::string::npos ? a : text.find(':', a + 1);
+  if (b == std::string::npos)
+    throw phasemesh::Invalid_parameter("unknown --criterion '" + text +
+                                       "': use unconditional, min-volume:T:UNIT, min-length:T:UNIT or min-area:T:UNIT "
+                                       "(UNIT voxel, physical or fractional)");
+  const std::string kind = text.substr(0, a), unit = text.substr(b + 1);
+  double threshold = 0;
+  try {
+    std::size_t used = 0;
+    threshold = std::stod(text.substr(a + 1, b - a - 1), &used);
+    if (used != b - a - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw phasemesh::Invalid_parameter("--criterion '" + text + "': the threshold is not a number");
+  }
+  if (!std::isfinite(threshold)) throw phasemesh::Invalid_parameter("--criterion: the threshold must be finite");
+  phasemesh::Length_unit_3 u;
+  if (unit == "voxel") u = phasemesh::Length_unit_3::voxel;
+  else if (unit == "physical") u = phasemesh::Length_unit_3::physical;
+  else if (unit == "fractional") u = phasemesh::Length_unit_3::fractional;
+  else throw phasemesh::Invalid_parameter("--criterion: unknown unit '" + unit + "': use voxel, physical or fractional");
+  if (kind == "min-volume") return C::minimum_volume(threshold, u);
+  if (kind == "min-length") return C::minimum_length(threshold, u);
+  if (kind == "min-area") return C::minimum_area(threshold, u);
+  throw phasemesh::Invalid_parameter("unknown --criterion kind '" + kind + "': use min-volume, min-length or min-area");
+}
+
+/// --targets all | heterogeneous:T | selected-edges | selected-faces | selected-elements |
+/// element-group:NAME | segment-group:NAME | face-group:NAME
+inline phasemesh::Refinement_targets_3 targets_of(const std::string& text) {
+  using T = phasemesh::Refinement_targets_3;
+  auto after = [&](const char* prefix) { return text.substr(std::string(prefix).size()); };
+  auto starts = [&](const char* prefix) { return text.rfind(prefix, 0) == 0; };
+  if (text == "all") return T::all_elements();
+  if (text == "selected-edges") return T::selected_segments();
+  if (text == "selected-faces") return T::selected_faces();
+  if (text == "selected-elements") return T::selected_elements();
+  if (starts("element-group:")) return T::element_group(after("element-group:"));
+  if (starts("segment-group:")) return T::segment_group(after("segment-group:"));
+  if (starts("face-group:")) return T::face_group(after("face-group:"));
+  if (starts("heterogeneous:")) {
+    try {
+      std::size_t used = 0;
+      const std::string number = after("heterogeneous:");
+      const double t = std::stod(number, &used);
+      if (used == number.size() && std::isfinite(t)) return T::heterogeneous_elements(t);
+    } catch (const std::exception&) {
+    }
+    throw phasemesh::Invalid_parameter("--targets '" + text + "': the threshold is not a number");
+  }
+  throw phasemesh::Invalid_parameter("unknown --targets '" + text +
+                                     "': use all, heterogeneous:T, selected-edges, selected-faces, selected-elements, "
+                                     "element-group:NAME, segment-group:NAME or face-group:NAME (the heterogeneous-edge "
+                                     "targets are not implemented yet)");
+}
+
+struct Refine3d_command {
+  Volume_options volume;
+  Outputs outputs{{"json", "vtu", "msh", "inp"}};
+  std::string skeleton, targets = "heterogeneous:0.9", criterion = "unconditional";
+  double alpha = 0.3;
+  unsigned int seed = 17;
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("refine3d", "bisect the marked segments of a 3D skeleton, as OOF3D's Refine");
+    volume.add_to(*c, false);
+    c->add_option("--skeleton", skeleton, "the 3D skeleton (.json)")->required();
+    c->add_option("--targets", targets,
+                  "all, heterogeneous:T (default 0.9), selected-edges, selected-faces, selected-elements, "
+                  "element-group:NAME, segment-group:NAME, face-group:NAME (selections and groups from the skeleton file)");
+    c->add_option("--criterion", criterion, "unconditional (default), min-volume:T:UNIT, min-length:T:UNIT, "
+                                            "min-area:T:UNIT; UNIT voxel, physical or fractional");
+    c->add_option("--alpha", alpha, "weight of homogeneity against shape in choosing a rule (default 0.3)");
+    c->add_option("--seed", seed, "seed of the visiting order (default 17, OOF3D's)");
+    outputs.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    const auto t = targets_of(targets);
+    const auto k = criterion_of(criterion);
+    std::vector<std::string> inputs = volume.paths;
+    inputs.push_back(skeleton);
+    outputs.check(inputs);
+    Skeleton_3_input in = Skeleton_3_input::read(skeleton, volume);
+    const auto start = std::chrono::steady_clock::now();
+    const phasemesh::Voxel_runs_3 runs(*in.volume);
+    namespace np = phasemesh::parameters;
+    phasemesh::refine_3(in.skeleton, runs, np::refinement_targets(t).refinement_criterion(k).alpha(alpha).random_seed(seed));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info); });
+    std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;
+  }
+};
+
+struct Stats3d_command {
+  Volume_options volume;
+  std::string skeleton, csv;
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("stats3d", "statistics of a 3D skeleton over its volume");
+    volume.add_to(*c, false);
+    c->add_option("--skeleton", skeleton, "the 3D skeleton (.json)")->required();
+    c->add_option("--csv", csv, "also write one line per tetrahedron to this file");
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    std::vector<std::string> inputs = volume.paths;
+    inputs.push_back(skeleton);
+    if (!csv.empty()) check_not_input(csv, inputs);
+    Skeleton_3_input in = Skeleton_3_input::read(skeleton, volume);
+    const auto start = std::chrono::steady_clock::now();
+    phasemesh::update_homogeneity_3(in.skeleton, phasemesh::Voxel_runs_3(*in.volume));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!csv.empty()) {
+      Output_transaction transaction;
+      transaction.add(csv, [&](std::ostream& out) {
+        out << "element,category,homogeneity,shape_energy,volume,min_dihedral_deg\n";
+        out.precision(17);
+        const auto& s = in.skeleton;
+        for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+          const auto& t = s.element(e);
+          const auto &p0 = s.point(t[0]), &p1 = s.point(t[1]), &p2 = s.point(t[2]), &p3 = s.point(t[3]);
+          const auto angles = phasemesh::dihedral_angles_3(p0, p1, p2, p3);
+          out << e << ',' << s.category(e) << ',' << s.homogeneity(e) << ','
+              << phasemesh::Oof3d_shape_energy_3()(p0, p1, p2, p3) << ','
+              << CGAL::to_double(phasemesh::signed_volume_3(p0, p1, p2, p3)) << ','
+              << *std::min_element(angles.begin(), angles.end()) << '\n';
+        }
+      });
+      transaction.commit();
+    }
+    std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;
+  }
+};
+
+} // namespace phasemesh_tool
+
+#endif // PHASEMESH_TOOL_COMMANDS_3_H
