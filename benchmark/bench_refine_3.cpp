@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
         if (x * x + y * y + z * z < (cell / 3) * (cell / 3))
           categories[std::size_t(i + n * (j + n * k))] = 1 + std::uint32_t((i / long(cell) + j / long(cell)) % 2);
       }
-  const phasemesh::Label_volume_3 volume(std::size_t(n), std::size_t(n), std::size_t(n), categories);
+  const std::size_t side = static_cast<std::size_t>(n);
+  const phasemesh::Label_volume_3 volume(side, side, side, categories);
   const phasemesh::Voxel_runs_3 runs(volume);
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   phasemesh::Skeleton_3<K> s;

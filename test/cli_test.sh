@@ -596,6 +596,14 @@ assert s["homogeneity_index"] > 0.91, s
 PY
 then ok; else bad "refine3d: $out $(cat "$work/err")"; fi
 if "$python" "$testdir/check_mesh_files.py" "$work/r3.vtu" 485 tetra=1939; then ok; else bad "refine3d output"; fi
+out=$("$tool" snap-refine3d --volume "$data/oof3d/5color_stack.tif" --skeleton "$work/g3.json" --targets heterogeneous:0.9 \
+      --min-distance 0.01 -o "$work/s3.json" 2>"$work/err")
+if [ $? -eq 0 ] && "$python" - "$out" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+assert s["nodes"] == 310 and s["tetrahedra"] == 1160 and s["illegal"] == 0, s
+PY
+then ok; else bad "snap-refine3d: $out $(cat "$work/err")"; fi
 out=$("$tool" stats3d --volume "$data/oof3d/categories_5color_6070737caf.json" --skeleton "$work/r3.json" --csv "$work/r3.csv")
 if [ $? -eq 0 ] && [ "$(wc -l < "$work/r3.csv")" -eq 1940 ]; then ok; else bad "stats3d: $out"; fi
 for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
@@ -606,7 +614,8 @@ for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
             "refine3d --volume $v3 --skeleton $work/g3.json --criterion min-volume:x:voxel -o $work/bad3.json" \
             "refine3d --volume $data/small.ppm --skeleton $work/g3.json -o $work/bad3.json" \
             "refine3d --volume $v3 --skeleton $work/g3.vtu -o $work/bad3.json" \
-            "refine3d --volume $v3 --skeleton $work/g3.json -o $work/g3.json"; do
+            "refine3d --volume $v3 --skeleton $work/g3.json -o $work/g3.json" \
+            "snap-refine3d --volume $v3 --skeleton $work/g3.json --min-distance -1 -o $work/bad3.json"; do
   # shellcheck disable=SC2086
   "$tool" $args >/dev/null 2>"$work/err"
   st=$?

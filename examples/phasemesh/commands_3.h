@@ -1,5 +1,5 @@
 // examples/phasemesh/commands_3.h -- the tool's 3D subcommands: grid3d,
-// refine3d and stats3d (doc/method_3.md). The conventions of the 2D ones:
+// refine3d, snap-refine3d and stats3d (doc/method_3.md). The conventions of the 2D ones:
 // -o may repeat (.json, .vtu, .msh, .inp), one JSON summary line on success,
 // a one-line reason and status 1 (2 for bad options) on failure, all outputs
 // written or none.
@@ -207,8 +207,8 @@ inline phasemesh::Refinement_criterion_3 criterion_of(const std::string& text) {
   throw phasemesh::Invalid_parameter("unknown --criterion kind '" + kind + "': use min-volume, min-length or min-area");
 }
 
-/// --targets all | heterogeneous:T | selected-edges | selected-faces | selected-elements |
-/// element-group:NAME | segment-group:NAME | face-group:NAME
+/// --targets all | heterogeneous:T | heterogeneous-edges:T[:selected-segments|:selected-elements] |
+/// selected-edges | selected-faces | selected-elements | element-group:NAME | segment-group:NAME | face-group:NAME
 inline phasemesh::Refinement_targets_3 targets_of(const std::string& text) {
   using T = phasemesh::Refinement_targets_3;
   auto after = [&](const char* prefix) { return text.substr(std::string(prefix).size()); };
@@ -220,6 +220,28 @@ inline phasemesh::Refinement_targets_3 targets_of(const std::string& text) {
   if (starts("element-group:")) return T::element_group(after("element-group:"));
   if (starts("segment-group:")) return T::segment_group(after("segment-group:"));
   if (starts("face-group:")) return T::face_group(after("face-group:"));
+  if (starts("heterogeneous-edges:")) {
+    // heterogeneous-edges:T[:selected-segments|:selected-elements]
+    std::string rest = after("heterogeneous-edges:");
+    T::Segments from = T::Segments::all;
+    const std::size_t colon = rest.find(':');
+    if (colon != std::string::npos) {
+      const std::string where = rest.substr(colon + 1);
+      rest = rest.substr(0, colon);
+      if (where == "selected-segments") from = T::Segments::selected_segments;
+      else if (where == "selected-elements") from = T::Segments::selected_elements;
+      else
+        throw phasemesh::Invalid_parameter("--targets '" + text +
+                                           "': choose the segments from selected-segments or selected-elements");
+    }
+    try {
+      std::size_t used = 0;
+      const double t = std::stod(rest, &used);
+      if (used == rest.size() && std::isfinite(t)) return T::heterogeneous_segments(t, from);
+    } catch (const std::exception&) {
+    }
+    throw phasemesh::Invalid_parameter("--targets '" + text + "': the threshold is not a number");
+  }
   if (starts("heterogeneous:")) {
     try {
       std::size_t used = 0;
@@ -231,24 +253,33 @@ inline phasemesh::Refinement_targets_3 targets_of(const std::string& text) {
     throw phasemesh::Invalid_parameter("--targets '" + text + "': the threshold is not a number");
   }
   throw phasemesh::Invalid_parameter("unknown --targets '" + text +
-                                     "': use all, heterogeneous:T, selected-edges, selected-faces, selected-elements, "
-                                     "element-group:NAME, segment-group:NAME or face-group:NAME (the heterogeneous-edge "
-                                     "targets are not implemented yet)");
+                                     "': use all, heterogeneous:T, heterogeneous-edges:T[:selected-segments|:selected-elements], "
+                                     "selected-edges, selected-faces, selected-elements, element-group:NAME, segment-group:NAME "
+                                     "or face-group:NAME");
 }
 
 struct Refine3d_command {
   Volume_options volume;
   Outputs outputs{{"json", "vtu", "msh", "inp"}};
   std::string skeleton, targets = "heterogeneous:0.9", criterion = "unconditional";
-  double alpha = 0.3;
+  double alpha = 0.3, min_distance = 1.0;
   unsigned int seed = 17;
+  bool snap = false;
 
-  void add_to(CLI::App& app) {
-    auto* c = app.add_subcommand("refine3d", "bisect the marked segments of a 3D skeleton, as OOF3D's Refine");
+  void add_to(CLI::App& app, bool snap_refine) {
+    snap = snap_refine;
+    auto* c = snap ? app.add_subcommand("snap-refine3d", "divide the marked segments of a 3D skeleton at their "
+                                                         "transition points, as OOF3D's Snap Refine")
+                   : app.add_subcommand("refine3d", "bisect the marked segments of a 3D skeleton, as OOF3D's Refine");
+    if (snap)
+      c->add_option("--min-distance", min_distance,
+                    "divide a segment only where its transition point is farther than this many of the largest "
+                    "voxel edges from both ends (default 1)");
     volume.add_to(*c, false);
     c->add_option("--skeleton", skeleton, "the 3D skeleton (.json)")->required();
     c->add_option("--targets", targets,
-                  "all, heterogeneous:T (default 0.9), selected-edges, selected-faces, selected-elements, "
+                  "all, heterogeneous:T (default 0.9), heterogeneous-edges:T[:selected-segments|:selected-elements], "
+                  "selected-edges, selected-faces, selected-elements, "
                   "element-group:NAME, segment-group:NAME, face-group:NAME (selections and groups from the skeleton file)");
     c->add_option("--criterion", criterion, "unconditional (default), min-volume:T:UNIT, min-length:T:UNIT, "
                                             "min-area:T:UNIT; UNIT voxel, physical or fractional");
@@ -268,7 +299,9 @@ struct Refine3d_command {
     const auto start = std::chrono::steady_clock::now();
     const phasemesh::Voxel_runs_3 runs(*in.volume);
     namespace np = phasemesh::parameters;
-    phasemesh::refine_3(in.skeleton, runs, np::refinement_targets(t).refinement_criterion(k).alpha(alpha).random_seed(seed));
+    const auto parameters = np::refinement_targets(t).refinement_criterion(k).alpha(alpha).random_seed(seed);
+    if (snap) phasemesh::snap_refine_3(in.skeleton, runs, parameters.min_distance(min_distance));
+    else phasemesh::refine_3(in.skeleton, runs, parameters);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info); });
     std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;

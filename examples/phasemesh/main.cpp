@@ -725,8 +725,9 @@ int main(int argc, char** argv) {
       swap_edges(app, Topology::swap_edges), rationalize(app, Topology::rationalize);
   Grid3d_command grid3d;
   grid3d.add_to(app);
-  Refine3d_command refine3d;
-  refine3d.add_to(app);
+  Refine3d_command refine3d, snap_refine3d;
+  refine3d.add_to(app, false);
+  snap_refine3d.add_to(app, true);
   Stats3d_command stats3d;
   stats3d.add_to(app);
   signals::install();

@@ -49,6 +49,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -375,6 +376,162 @@ Element_homogeneity_3 homogeneity_3(const Voxel_runs_3& runs, const Point& p0, c
   }
   if (volumes.size() == 1) return {1.0, int(volumes[0].first)};
   return {std::min(1.0, CGAL::to_double(volumes[best].second / total)), int(volumes[best].first)};
+}
+
+/// The homogeneity of the segment (p, q) (OOF3D's edge homogeneity): the
+/// segment is cut where it crosses a voxel plane, each piece lies in the voxel
+/// that contains its midpoint (floor of the coordinates in voxel units, so a
+/// segment lying in a voxel plane counts the voxels on its high side, and
+/// clamped to the volume), and H = the longest category's length over the
+/// segment's length (1 for a point). Evaluated in double.
+template <class Point>
+double segment_homogeneity_3(const Voxel_runs_3& runs, const Point& p, const Point& q) {
+  const auto& size = runs.physical_size();
+  const long n[3] = {long(runs.width()), long(runs.height()), long(runs.depth())};
+  const double a[3] = {CGAL::to_double(p.x()) * double(n[0]) / size[0], CGAL::to_double(p.y()) * double(n[1]) / size[1],
+                       CGAL::to_double(p.z()) * double(n[2]) / size[2]};
+  const double b[3] = {CGAL::to_double(q.x()) * double(n[0]) / size[0], CGAL::to_double(q.y()) * double(n[1]) / size[1],
+                       CGAL::to_double(q.z()) * double(n[2]) / size[2]};
+  std::vector<double> cuts = {0.0, 1.0};
+  for (int axis = 0; axis < 3; ++axis) {
+    const double d = b[axis] - a[axis];
+    if (d == 0) continue;
+    const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
+    for (double k = std::floor(lo) + 1; k < hi; k += 1) cuts.push_back((k - a[axis]) / d);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<std::pair<std::uint32_t, double>> lengths;
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double t0 = cuts[i], t1 = cuts[i + 1];
+    if (!(t1 > t0)) continue;
+    long v[3];
+    double piece = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double m = a[axis] + (b[axis] - a[axis]) * (0.5 * (t0 + t1));
+      v[axis] = std::min(n[axis] - 1, std::max(0L, long(std::floor(m))));
+      const double d = (b[axis] - a[axis]) * (t1 - t0) * size[axis] / double(n[axis]);
+      piece += d * d;
+    }
+    piece = std::sqrt(piece);
+    // The voxel's category: the run of row (v1, v2) holding v0.
+    const auto [first, last] = runs.row(std::size_t(v[1]), std::size_t(v[2]));
+    const auto* r = std::upper_bound(first, last, std::uint32_t(v[0]),
+                                     [](std::uint32_t x, const Voxel_runs_3::Run& run) { return x < run.begin; }) - 1;
+    bool found = false;
+    for (auto& l : lengths)
+      if (l.first == r->category) {
+        l.second += piece;
+        found = true;
+      }
+    if (!found) lengths.emplace_back(r->category, piece);
+    total += piece;
+  }
+  if (!(total > 0)) return 1.0;
+  double best = 0;
+  for (const auto& l : lengths) best = std::max(best, l.second);
+  return std::min(1.0, best / total);
+}
+
+/// The transition point of the segment (p, q) (OOF3D's, used by Snap
+/// Refine). The segment's voxel path: the pieces between voxel planes, each
+/// in the voxel holding its midpoint (as segment_homogeneity_3); and, where a
+/// segment lying in a voxel plane passes exactly through a corner of the
+/// voxels in that plane, the voxel OOF3D's path steps through there (of the
+/// two voxels beside the corner, the one on the high side of the axis along
+/// which the segment moves less; on equal moves the axis after the plane's
+/// first in OOF3D's order: y in a z plane, x in a y plane, y in an x plane).
+/// If the categories along the path change exactly once, the point where
+/// they change (on a voxel plane, computed in the kernel's field type: exact
+/// under Epeck); otherwise nothing.
+template <class Point>
+std::optional<Point> segment_transition_point_3(const Voxel_runs_3& runs, const Point& p, const Point& q) {
+  using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
+  const auto& size = runs.physical_size();
+  const long n[3] = {long(runs.width()), long(runs.height()), long(runs.depth())};
+  const FT pc[3] = {p.x(), p.y(), p.z()}, qc[3] = {q.x(), q.y(), q.z()};
+  double a[3], b[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    a[axis] = CGAL::to_double(pc[axis]) * double(n[axis]) / size[axis];
+    b[axis] = CGAL::to_double(qc[axis]) * double(n[axis]) / size[axis];
+  }
+  struct Cut {
+    double t;
+    int axis;
+    double plane;
+  };
+  std::vector<Cut> cuts = {{0.0, -1, 0}, {1.0, -1, 0}};
+  for (int axis = 0; axis < 3; ++axis) {
+    const double d = b[axis] - a[axis];
+    if (d == 0) continue;
+    const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
+    for (double k = std::floor(lo) + 1; k < hi; k += 1) cuts.push_back({(k - a[axis]) / d, axis, k});
+  }
+  std::sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) { return x.t < y.t; });
+  // The plane the segment lies in, if any, and its dependent in-plane axis.
+  int plane_axis = -1;
+  for (int axis = 0; axis < 3; ++axis)
+    if (a[axis] == b[axis] && a[axis] == std::floor(a[axis])) plane_axis = axis;
+  int dependent = -1;
+  if (plane_axis >= 0) {
+    // OOF3D's order of the independent axis i in each plane (k = 2: x then y;
+    // k = 1: z then x; k = 0: z then y): i is the first unless the second
+    // moves more.
+    static constexpr int first_axis[3] = {2, 2, 0}, second_axis[3] = {1, 0, 1};
+    const int f = first_axis[plane_axis], g = second_axis[plane_axis];
+    const int independent = std::abs(b[f] - a[f]) >= std::abs(b[g] - a[g]) ? f : g;
+    dependent = 3 - plane_axis - independent;
+  }
+  auto category_at = [&](const long v[3]) {
+    const auto [first, last] = runs.row(std::size_t(v[1]), std::size_t(v[2]));
+    return (std::upper_bound(first, last, std::uint32_t(v[0]),
+                             [](std::uint32_t x, const Voxel_runs_3::Run& run) { return x < run.begin; }) -
+            1)
+        ->category;
+  };
+  long changes = 0;
+  std::size_t at = 0;
+  bool have = false;
+  std::uint32_t previous = 0;
+  long previous_voxel[3] = {0, 0, 0};
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double t0 = cuts[i].t, t1 = cuts[i + 1].t;
+    if (!(t1 > t0)) continue;
+    long v[3];
+    for (int axis = 0; axis < 3; ++axis)
+      v[axis] = std::min(n[axis] - 1, std::max(0L, long(std::floor(a[axis] + (b[axis] - a[axis]) * (0.5 * (t0 + t1))))));
+    const std::uint32_t category = category_at(v);
+    if (have && dependent >= 0 && v[dependent] != previous_voxel[dependent] &&
+        v[3 - plane_axis - dependent] != previous_voxel[3 - plane_axis - dependent]) {
+      // Through a corner: the voxel beside it on the dependent axis' high side.
+      const bool before_low = previous_voxel[dependent] < v[dependent];
+      long w[3];
+      for (int axis = 0; axis < 3; ++axis) w[axis] = before_low ? previous_voxel[axis] : v[axis];
+      w[dependent] = std::max(previous_voxel[dependent], v[dependent]);
+      const std::uint32_t middle = category_at(w);
+      if (middle != previous) {
+        ++changes;
+        at = i;
+      }
+      previous = middle;
+    }
+    if (have && category != previous) {
+      ++changes;
+      at = i;
+    }
+    previous = category;
+    for (int axis = 0; axis < 3; ++axis) previous_voxel[axis] = v[axis];
+    have = true;
+  }
+  if (changes != 1) return std::nullopt;
+  // The change is at the start of piece `at`: the last cut at that time.
+  const Cut& cut = cuts[at];
+  // t = (plane * voxel size - p) / (q - p) along the cut's axis, in FT.
+  const FT plane = FT(cut.plane) * FT(size[cut.axis]) / FT(double(n[cut.axis]));
+  const FT t = (plane - pc[cut.axis]) / (qc[cut.axis] - pc[cut.axis]);
+  FT x[3];
+  for (int axis = 0; axis < 3; ++axis) x[axis] = axis == cut.axis ? plane : pc[axis] + (qc[axis] - pc[axis]) * t;
+  return Point(x[0], x[1], x[2]);
 }
 
 /// Writes the homogeneity and category of every element of `skeleton`.

@@ -34,6 +34,14 @@
 //    rest keep their order of creation; elements are numbered in visiting
 //    order, children in the rule's order. So with the same seed the new
 //    skeleton is OOF3D's, index for index.
+// snap_refine_3(skeleton, runs, np) is OOF3D's Snap Refine: the same marks,
+// rules, choice and visiting order, but a marked segment is divided at its
+// transition point (segment_transition_point_3: where its voxel categories
+// change, if they change exactly once) when that point is farther than
+// min_distance largest voxel edges from both ends, and is dropped from the
+// signatures otherwise; the new nodes are numbered as the old elements list
+// their marked edges (element index order, edge order), before the shuffle.
+//
 // Groups and selections follow the elements: an element's children inherit
 // its element groups and selection, a split segment's halves its segment
 // groups and selection, a split face's parts its face groups and selection;
@@ -107,11 +115,16 @@ struct Refinement_targets_3 {
     selected_segments,      ///< CheckSelectedEdges
     segment_group,          ///< CheckSegmentsInGroup(group)
     selected_faces,         ///< CheckSelectedFaces
-    face_group              ///< CheckFacesInGroup(group)
+    face_group,             ///< CheckFacesInGroup(group)
+    heterogeneous_segments  ///< CheckHeterogeneousEdges(threshold, choose_from): segment H < threshold
   };
+  /// Where CheckHeterogeneousEdges looks: every segment, the selected
+  /// segments, or the segments of the selected elements.
+  enum class Segments { all, selected_segments, selected_elements };
   Kind kind = Kind::all_elements;
   double threshold = 0.9;
   std::string group;
+  Segments from = Segments::all;
 
   static Refinement_targets_3 all_elements() { return {}; }
   static Refinement_targets_3 selected_elements() { return {Kind::selected_elements, 0.9, {}}; }
@@ -121,6 +134,9 @@ struct Refinement_targets_3 {
   static Refinement_targets_3 segment_group(std::string g) { return {Kind::segment_group, 0.9, std::move(g)}; }
   static Refinement_targets_3 selected_faces() { return {Kind::selected_faces, 0.9, {}}; }
   static Refinement_targets_3 face_group(std::string g) { return {Kind::face_group, 0.9, std::move(g)}; }
+  static Refinement_targets_3 heterogeneous_segments(double t, Segments from = Segments::all) {
+    return {Kind::heterogeneous_segments, t, {}, from};
+  }
 };
 
 /// What refine_3 did.
@@ -136,6 +152,8 @@ namespace internal {
 
 struct Refine_3_reads : Reads<internal_np::refinement_targets_t, internal_np::refinement_criterion_t,
                               internal_np::alpha_t, CGAL::internal_np::random_seed_t> {};
+struct Snap_refine_3_reads : Reads<internal_np::refinement_targets_t, internal_np::refinement_criterion_t,
+                                   internal_np::alpha_t, CGAL::internal_np::random_seed_t, internal_np::min_distance_t> {};
 
 inline std::uint64_t segment_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -161,9 +179,13 @@ public:
   using Point = typename K::Point_3;
   using Node = std::uint32_t;
 
+  /// With `snap_distance` >= 0 the worker is Snap Refine: marked segments
+  /// are divided at their transition point, if it is farther than
+  /// snap_distance from both ends, and dropped otherwise.
   Refine_3_worker(const Skeleton_3<K>& skeleton, const Voxel_runs_3& runs, const Refinement_targets_3& targets,
-                  const Refinement_criterion_3& criterion, double alpha, unsigned int seed)
-    : old_(skeleton), runs_(runs), targets_(targets), criterion_(criterion), alpha_(alpha), seed_(seed) {
+                  const Refinement_criterion_3& criterion, double alpha, unsigned int seed, double snap_distance = -1)
+    : old_(skeleton), runs_(runs), targets_(targets), criterion_(criterion), alpha_(alpha), seed_(seed),
+      snap_distance_(snap_distance) {
     const auto& size = runs.physical_size();
     for (int a = 0; a < 3; ++a) {
       voxel_[a] = size[a] / double(a == 0 ? runs.width() : a == 1 ? runs.height() : runs.depth());
@@ -185,15 +207,17 @@ public:
       for (int k = 0; k < 6; ++k)
         if (marks_.count(segment_key(t[tetrahedron_edges[k][0]], t[tetrahedron_edges[k][1]])))
           signature[e] = std::uint8_t(signature[e] | (1 << k));
-      (rule_3_signatures[signature[e]].deadlockable ? deadlockable : others).push_back(e);
     }
+    // New nodes: the old ones first, then in order of creation.
+    points_.reserve(old_.number_of_nodes());
+    for (Node v = 0; v < old_.number_of_nodes(); ++v) points_.push_back(old_.point(v));
+    if (snap_distance_ >= 0) snap(signature);
+    for (std::uint32_t e = 0; e < n; ++e)
+      (rule_3_signatures[signature[e]].deadlockable ? deadlockable : others).push_back(e);
     Oof_random random(seed_);
     random.shuffle(deadlockable);
     random.shuffle(others);
     deadlockable.insert(deadlockable.end(), others.begin(), others.end());
-    // New nodes: the old ones first, then in order of creation.
-    points_.reserve(old_.number_of_nodes());
-    for (Node v = 0; v < old_.number_of_nodes(); ++v) points_.push_back(old_.point(v));
     for (std::uint32_t e : deadlockable) {
       const auto& t = old_.element(e);
       const std::uint8_t sig = signature[e];
@@ -204,7 +228,11 @@ public:
       ++report.refined_elements;
       std::array<Node, 11> node{};
       for (int c = 0; c < 4; ++c) node[c] = t[c];
-      for (int k = 0; k < 6; ++k) node[4 + k] = midpoint(t[tetrahedron_edges[k][0]], t[tetrahedron_edges[k][1]]);
+      for (int k = 0; k < 6; ++k) {
+        const Node a = t[tetrahedron_edges[k][0]], b = t[tetrahedron_edges[k][1]];
+        // Snap Refine's nodes exist already (on the marked edges only).
+        node[4 + k] = snap_distance_ >= 0 ? (sig >> k & 1 ? midpoints_.at(segment_key(a, b)) : Node(-1)) : midpoint(a, b);
+      }
       const Rule_3_signature& rule = rule_3_signatures[sig];
       std::vector<const Rule_3_alternative*> fitting;
       for (int deadlock = 0; deadlock < 2 && fitting.empty(); ++deadlock)
@@ -223,13 +251,18 @@ public:
         ++report.deadlocks;
         node[10] = centre(t, sig, node);
       }
+      // A parent in one category has children in that category alone (H = 1
+      // exactly): their homogeneity need not be measured.
+      const auto parent = homogeneity_3(runs_, points_[t[0]], points_[t[1]], points_[t[2]], points_[t[3]]);
+      const bool uniform = parent.homogeneity == 1.0 && parent.category >= 0;
       const Rule_3_alternative* best = nullptr;
       double best_energy = 0;
       for (const Rule_3_alternative* alt : fitting) {
         double sum = 0;
         for (int c = 0; c < alt->children; ++c) {
           const auto& l = rule_3_children[alt->first_child + c];
-          sum += energy(points_[node[l[0]]], points_[node[l[1]]], points_[node[l[2]]], points_[node[l[3]]]);
+          sum += energy(points_[node[l[0]]], points_[node[l[1]]], points_[node[l[2]]], points_[node[l[3]]],
+                        uniform ? &parent : nullptr);
         }
         const double mean = sum / alt->children;
         if (!best || mean < best_energy) {
@@ -244,12 +277,54 @@ public:
         children.push_back({node[l[0]], node[l[1]], node[l[2]], node[l[3]]});
         labels.push_back({l[0], l[1], l[2], l[3]});
       }
-      accept(e, children, &labels);
+      accept(e, children, &labels, uniform ? &parent : nullptr);
     }
     return build(report);
   }
 
 private:
+  // ---- Snap Refine's nodes: the old elements in index order, each marked
+  // edge in edge order; an edge whose transition point is missing or too
+  // close to an end is dropped from every signature.
+  void snap(std::vector<std::uint8_t>& signature) {
+    const double d2 = snap_distance_ * snap_distance_;
+    std::unordered_set<std::uint64_t> dropped;
+    for (std::uint32_t e = 0; e < old_.number_of_elements(); ++e) {
+      const auto& t = old_.element(e);
+      for (int k = 0; k < 6; ++k) {
+        if (!(signature[e] >> k & 1)) continue;
+        const Node a = t[tetrahedron_edges[k][0]], b = t[tetrahedron_edges[k][1]];
+        const std::uint64_t key = segment_key(a, b);
+        if (midpoints_.count(key)) continue;
+        if (dropped.count(key)) {
+          signature[e] = std::uint8_t(signature[e] & ~(1 << k));
+          continue;
+        }
+        const auto point = segment_transition_point_3(runs_, old_.point(a), old_.point(b));
+        auto far = [&](Node end) {
+          const Point& p = old_.point(end);
+          const double dx = CGAL::to_double(point->x() - p.x()), dy = CGAL::to_double(point->y() - p.y()),
+                       dz = CGAL::to_double(point->z() - p.z());
+          return dx * dx + dy * dy + dz * dz > d2;
+        };
+        if (point && far(a) && far(b)) {
+          points_.push_back(*point);
+          midpoints_.emplace(key, Node(points_.size() - 1));
+        } else {
+          dropped.insert(key);
+          signature[e] = std::uint8_t(signature[e] & ~(1 << k));
+        }
+      }
+    }
+    // An element seen before a later one dropped a shared edge loses it too.
+    for (std::uint32_t e = 0; e < old_.number_of_elements(); ++e) {
+      const auto& t = old_.element(e);
+      for (int k = 0; k < 6; ++k)
+        if ((signature[e] >> k & 1) && dropped.count(segment_key(t[tetrahedron_edges[k][0]], t[tetrahedron_edges[k][1]])))
+          signature[e] = std::uint8_t(signature[e] & ~(1 << k));
+    }
+  }
+
   // ---- marking
   double scaled_length(Node a, Node b) const {
     const Point &p = old_.point(a), &q = old_.point(b);
@@ -351,6 +426,27 @@ private:
     case Kind::face_group:
       for (const auto& f : g.face_groups.at(targets_.group)) mark_face(f[0], f[1], f[2]);
       break;
+    case Kind::heterogeneous_segments: {
+      std::vector<Skeleton_3_groups::Segment> candidates;
+      if (targets_.from == Refinement_targets_3::Segments::selected_segments) {
+        candidates = g.selected_segments;
+      } else {
+        std::unordered_set<std::uint64_t> seen;
+        auto add = [&](std::uint32_t e) {
+          const auto& t = old_.element(e);
+          for (const auto& k : tetrahedron_edges)
+            if (seen.insert(segment_key(t[k[0]], t[k[1]])).second) candidates.push_back({t[k[0]], t[k[1]]});
+        };
+        if (targets_.from == Refinement_targets_3::Segments::all)
+          for (std::uint32_t e = 0; e < old_.number_of_elements(); ++e) add(e);
+        else
+          for (std::uint32_t e : g.selected_elements) add(e);
+      }
+      for (const auto& sg : candidates)
+        if (segment_homogeneity_3(runs_, old_.point(sg[0]), old_.point(sg[1])) < targets_.threshold)
+          mark_segment(sg[0], sg[1]);
+      break;
+    }
     }
   }
 
@@ -395,18 +491,25 @@ private:
     points_.emplace_back(x / n, y / n, z / n);
     return Node(points_.size() - 1);
   }
-  double energy(const Point& a, const Point& b, const Point& c, const Point& d) const {
-    const auto h = homogeneity_3(runs_, a, b, c, d);
+  double energy(const Point& a, const Point& b, const Point& c, const Point& d,
+                const Element_homogeneity_3* uniform_parent) const {
+    Element_homogeneity_3 h;
+    if (uniform_parent && !is_illegal_tetrahedron(a, b, c, d)) h = *uniform_parent;
+    else h = homogeneity_3(runs_, a, b, c, d);
     return effective_energy_3(alpha_, h.homogeneity, Oof3d_shape_energy_3()(a, b, c, d));
   }
   void accept(std::uint32_t parent, const std::vector<std::array<Node, 4>>& children,
-              const std::vector<std::array<std::uint8_t, 4>>* labels = nullptr) {
+              const std::vector<std::array<std::uint8_t, 4>>* labels = nullptr,
+              const Element_homogeneity_3* uniform_parent = nullptr) {
     for (std::size_t c = 0; c < children.size(); ++c) {
       const auto& t = children[c];
       for (const auto& k : tetrahedron_edges) existing_.insert(segment_key(t[k[0]], t[k[1]]));
       elements_.push_back(t);
       parent_.push_back(parent);
       child_labels_.push_back(labels ? (*labels)[c] : std::array<std::uint8_t, 4>{0, 1, 2, 3});
+      known_.push_back(uniform_parent && !is_illegal_tetrahedron(points_[t[0]], points_[t[1]], points_[t[2]], points_[t[3]])
+                           ? *uniform_parent
+                           : Element_homogeneity_3{0.0, unknown_category});
     }
   }
 
@@ -428,7 +531,15 @@ private:
       if (old_.pinned(v)) result.set_pinned(renumber[v], true);
     carry_groups(result, renumber);
     name_box_boundaries(result);
-    update_homogeneity_3(result, runs_);
+    for (std::uint32_t e = 0; e < result.number_of_elements(); ++e) {
+      Element_homogeneity_3 h = known_[e];
+      if (h.category == unknown_category) {
+        const auto& t = result.element(e);
+        h = homogeneity_3(runs_, result.point(t[0]), result.point(t[1]), result.point(t[2]), result.point(t[3]));
+      }
+      result.set_homogeneity(e, h.homogeneity);
+      result.set_category(e, h.category);
+    }
     report.nodes_after = result.number_of_nodes();
     report.elements_after = result.number_of_elements();
     return result;
@@ -520,6 +631,7 @@ private:
   Refinement_criterion_3 criterion_;
   double alpha_;
   unsigned int seed_;
+  double snap_distance_;
   double voxel_[3], box_[3];
   std::unordered_set<std::uint64_t> marks_, existing_;
   std::unordered_map<std::uint64_t, Node> midpoints_;
@@ -527,15 +639,19 @@ private:
   std::vector<std::array<Node, 4>> elements_;
   std::vector<std::uint32_t> parent_;
   std::vector<std::array<std::uint8_t, 4>> child_labels_;
+  // The homogeneity of children of a parent in one category (H = 1, its
+  // category), unknown_category for the others.
+  static constexpr int unknown_category = -2;
+  std::vector<Element_homogeneity_3> known_;
 };
 
 } // namespace internal
 
-/// Refines `skeleton` as OOF3D's Refine does (see the file comment).
-template <class K, class NamedParameters = parameters::Default_named_parameters>
-Refine_3_report refine_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& runs,
-                         const NamedParameters& np = parameters::default_values()) {
-  internal::check_named_parameters<internal::Refine_3_reads>(np);
+namespace internal {
+
+template <class K, class NamedParameters>
+Refine_3_report refine_3_worker(Skeleton_3<K>& skeleton, const Voxel_runs_3& runs, const NamedParameters& np,
+                                double snap_distance) {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   const Refinement_targets_3 targets =
@@ -555,10 +671,38 @@ Refine_3_report refine_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& runs,
     throw Invalid_parameter("the skeleton has no group named \"" + targets.group + "\" of that kind");
   if (runs.width() == 0) throw Invalid_parameter("refine_3 needs the skeleton's volume");
   Refine_3_report report;
-  internal::Refine_3_worker<K> worker(skeleton, runs, targets, criterion, alpha, seed);
+  Refine_3_worker<K> worker(skeleton, runs, targets, criterion, alpha, seed, snap_distance);
   Skeleton_3<K> refined = worker.run(report);
   skeleton.swap(refined);
   return report;
+}
+
+} // namespace internal
+
+/// Refines `skeleton` as OOF3D's Refine does (see the file comment).
+template <class K, class NamedParameters = parameters::Default_named_parameters>
+Refine_3_report refine_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& runs,
+                         const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Refine_3_reads>(np);
+  return internal::refine_3_worker(skeleton, runs, np, -1.0);
+}
+
+/// Refines `skeleton` as OOF3D's Snap Refine does (see the file comment):
+/// marked segments are divided at their transition point instead of their
+/// midpoint. Named parameters: those of refine_3, and min_distance (double,
+/// default 1, OOF3D's) in units of the volume's largest voxel edge.
+template <class K, class NamedParameters = parameters::Default_named_parameters>
+Refine_3_report snap_refine_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& runs,
+                              const NamedParameters& np = parameters::default_values()) {
+  internal::check_named_parameters<internal::Snap_refine_3_reads>(np);
+  const double min_distance =
+      parameters::choose_parameter(parameters::get_parameter(np, internal_np::min_distance), 1.0);
+  if (!(min_distance >= 0) || !std::isfinite(min_distance))
+    throw Invalid_parameter("min_distance must be a finite number >= 0");
+  const auto& size = runs.physical_size();
+  const double voxel = std::max({size[0] / double(runs.width()), size[1] / double(runs.height()),
+                                 size[2] / double(runs.depth())});
+  return internal::refine_3_worker(skeleton, runs, np, min_distance * voxel);
 }
 
 } // namespace phasemesh

@@ -28,6 +28,7 @@ PHASEMESH_add_named_parameter(rule_set_t, rule_set, rule_set)
 
 // Refinement of 3D skeletons (phasemesh/refine_3.h); refinement_targets and alpha as above
 PHASEMESH_add_named_parameter(refinement_criterion_t, refinement_criterion, refinement_criterion)
+PHASEMESH_add_named_parameter(min_distance_t, min_distance, min_distance)
 
 // Energies (phasemesh/energy.h)
 PHASEMESH_add_named_parameter(alpha_t, alpha, alpha)
