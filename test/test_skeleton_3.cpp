@@ -11,11 +11,13 @@
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
 #include <phasemesh/is_valid_skeleton_3.h>
+#include <phasemesh/modifier_visitor.h>
 #include <phasemesh/refine_3.h>
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -520,6 +522,36 @@ refinement_choices(const Skeleton_3<K>& start, std::uint32_t e, const phasemesh:
   return {energy, our_choice, their_choice, forced};
 }
 
+/// Checks that `ours` and OOF3D's `expected`, both refined from `start`,
+/// differ only where OOF3D's choice was a tie with ours (mean energies within
+/// 1e-12) or impossible beside our neighbours (forced), and in fewer than a
+/// third of the refined elements; every element is cut by one of its
+/// alternatives.
+template <class K>
+void check_differences_are_ties(const Skeleton_3<K>& start, const Skeleton_3<K>& ours, const Skeleton_3<K>& expected,
+                                const phasemesh::Voxel_runs_3& runs, double alpha,
+                                const std::set<std::array<double, 3>>& our_nodes, bool snap) {
+  std::set<Key_3> our_keys, their_keys;
+  for (const auto& t : ours.elements()) our_keys.insert(tetrahedron_key(ours, t));
+  for (const auto& t : expected.elements()) their_keys.insert(tetrahedron_key(expected, t));
+  const std::set<Segment_key_3> our_segments = segments_by_position(ours);
+  std::size_t differing = 0, refined = 0;
+  for (std::uint32_t e = 0; e < start.number_of_elements(); ++e) {
+    const auto [energy, ours_choice, theirs_choice, forced] =
+        refinement_choices(start, e, runs, alpha, our_nodes, our_keys, their_keys, our_segments, snap);
+    if (energy.empty()) continue;
+    ++refined;
+    REQUIRE(ours_choice >= 0);
+    REQUIRE(theirs_choice >= 0);
+    if (ours_choice != theirs_choice) {
+      ++differing;
+      CHECK((std::abs(energy[ours_choice] - energy[theirs_choice]) <= 1e-12 || forced));
+    }
+  }
+  CHECK(refined > 0);
+  CHECK(differing < refined / 3);
+}
+
 struct Refine_3_case {
   const char* result;
   phasemesh::Refinement_targets_3 targets;
@@ -636,32 +668,23 @@ TEMPLATE_TEST_CASE("CHK3D-3: Refine on OOF3D's 4x4x4 5color skeleton", "[refine3
     }
     CHECK(same_points);
     CHECK(phasemesh::check_skeleton_3(s).problem == "");
-    std::set<Key_3> ours, theirs;
-    for (const auto& t : s.elements()) ours.insert(tetrahedron_key(s, t));
-    for (const auto& t : expected.elements()) theirs.insert(tetrahedron_key(expected, t));
-    const std::set<Segment_key_3> our_segments = segments_by_position(s);
-    std::size_t differing = 0, refined = 0;
-    for (std::uint32_t e = 0; e < base.number_of_elements(); ++e) {
-      const auto [energy, ours_choice, theirs_choice, forced] =
-          refinement_choices(base, e, runs, c.alpha, our_nodes, ours, theirs, our_segments);
-      if (energy.empty()) continue;
-      ++refined;
-      REQUIRE(ours_choice >= 0);
-      REQUIRE(theirs_choice >= 0);
-      if (ours_choice != theirs_choice) {
-        ++differing;
-        // A tie, or OOF3D's choice is impossible here because a neighbour
-        // (cut otherwise at a tie) made the other diagonal of a shared face.
-        CHECK((std::abs(energy[ours_choice] - energy[theirs_choice]) <= 1e-12 || forced));
-      }
-    }
-    CHECK(refined > 0);
-    CHECK(differing < refined / 3);
+    check_differences_are_ties(base, s, expected, runs, c.alpha, our_nodes, false);
   }
-  // Refusals leave the skeleton as it was.
+  // Refusals, and a visitor that throws, leave the skeleton as it was.
   Skeleton_3<K> s = base;
   CHECK_THROWS_AS(phasemesh::refine_3(s, runs, phasemesh::parameters::refinement_targets(T::element_group("absent"))),
                   phasemesh::Invalid_parameter);
+  struct Throwing : phasemesh::Modifier_visitor {
+    std::vector<std::string>* calls;
+    void started(const char* m) { calls->push_back(std::string("started ") + m); }
+    void progress(const char*, std::size_t, std::size_t) { throw std::runtime_error("stop"); }
+  };
+  std::vector<std::string> calls;
+  CHECK_THROWS_AS(phasemesh::refine_3(s, runs, phasemesh::parameters::refinement_targets(T::selected_faces()).visitor(Throwing{{}, &calls})),
+                  std::runtime_error);
+  CHECK(calls == std::vector<std::string>{"started refine_3"});
+  CHECK(s.elements() == base.elements());
+  CHECK(phasemesh::check_skeleton_3(s).problem == "");
   CHECK_THROWS_AS(phasemesh::refine_3(s, runs, phasemesh::parameters::alpha(1.5)), phasemesh::Invalid_parameter);
   CHECK(s.elements() == base.elements());
 }
@@ -712,24 +735,90 @@ TEMPLATE_TEST_CASE("CHK3D-3: Snap Refine on OOF3D's bluegreen and 5color skeleto
     }
     // Elsewhere, as for Refine: every element cut otherwise than by OOF3D is
     // a tie or forced by a neighbour.
-    std::set<Key_3> ours, theirs;
-    for (const auto& t : s.elements()) ours.insert(tetrahedron_key(s, t));
-    for (const auto& t : expected.elements()) theirs.insert(tetrahedron_key(expected, t));
-    const std::set<Segment_key_3> our_segments = segments_by_position(s);
-    std::size_t differing = 0, refined = 0;
-    for (std::uint32_t e = 0; e < start.number_of_elements(); ++e) {
-      const auto [energy, ours_choice, theirs_choice, forced] =
-          refinement_choices(start, e, runs, 0.3, our_nodes, ours, theirs, our_segments, true);
-      if (energy.empty()) continue;
-      ++refined;
-      REQUIRE(ours_choice >= 0);
-      REQUIRE(theirs_choice >= 0);
-      if (ours_choice != theirs_choice) {
-        ++differing;
-        CHECK((std::abs(energy[ours_choice] - energy[theirs_choice]) <= 1e-12 || forced));
+    check_differences_are_ties(start, s, expected, runs, 0.3, our_nodes, true);
+  }
+}
+
+TEMPLATE_TEST_CASE("3D random sequences: Refine and Snap Refine keep every invariant on random volumes",
+                   "[refine3][random3]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  using T = phasemesh::Refinement_targets_3;
+  using C = phasemesh::Refinement_criterion_3;
+  using U = phasemesh::Length_unit_3;
+  using Exact = phasemesh::internal::Exact_value_type<typename K::FT>;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  // 40 sequences per double kernel, 3 under Epeck; PHASEMESH_LONG_TESTS=N
+  // runs N / 10 (the 2D battery's switch).
+  std::size_t sequences = exact ? 3 : 40;
+  if (const char* n = std::getenv("PHASEMESH_LONG_TESTS")) sequences = std::max<std::size_t>(1, std::size_t(std::atol(n)) / 10);
+  for (std::size_t sequence = 0; sequence < sequences; ++sequence) {
+    INFO("sequence " << sequence);
+    std::mt19937 random(unsigned(1000 + sequence));
+    auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(random); };
+    // A random volume of 2 to 4 categories in blobs, with non-cubic voxels.
+    const std::size_t nx = std::size_t(uniform(3, 9)), ny = std::size_t(uniform(3, 9)), nz = std::size_t(uniform(2, 7));
+    const int categories = uniform(2, 4);
+    std::vector<std::uint32_t> voxels(nx * ny * nz);
+    std::vector<std::array<double, 4>> blobs;
+    for (int b = 0; b < 5; ++b)
+      blobs.push_back({double(uniform(0, int(nx))), double(uniform(0, int(ny))), double(uniform(0, int(nz))),
+                       double(uniform(1, categories - 1))});
+    for (std::size_t k = 0; k < nz; ++k)
+      for (std::size_t j = 0; j < ny; ++j)
+        for (std::size_t i = 0; i < nx; ++i) {
+          std::uint32_t c = 0;
+          for (const auto& b : blobs)
+            if ((i - b[0]) * (i - b[0]) + (j - b[1]) * (j - b[1]) + (k - b[2]) * (k - b[2]) < 4.0) c = std::uint32_t(b[3]);
+          voxels[i + nx * (j + ny * k)] = c;
+        }
+    Label_volume_3 volume(nx, ny, nz, voxels);
+    volume.set_physical_size(double(nx) * 0.5, double(ny), double(nz) * 1.5);
+    const phasemesh::Voxel_runs_3 runs(volume);
+    Skeleton_3<K> s;
+    phasemesh::make_grid_skeleton_3(s, volume, std::size_t(uniform(1, 3)), std::size_t(uniform(1, 3)), std::size_t(uniform(1, 2)),
+                                    phasemesh::parameters::arrangement(uniform(0, 1) ? phasemesh::Arrangement::moderate
+                                                                                     : phasemesh::Arrangement::middling));
+    for (int step = 0; step < (exact ? 2 : 3); ++step) {
+      INFO("step " << step);
+      const int which = uniform(0, 4);
+      const T targets = which == 0 ? T::all_elements()
+                        : which == 1 ? T::heterogeneous_elements(0.9)
+                        : which == 2 ? T::heterogeneous_segments(1.0)
+                        : which == 3 ? T::heterogeneous_elements(1.0)
+                                     : T::all_elements();
+      const C criterion = uniform(0, 1) ? C::unconditionally() : C::minimum_volume(0.05, U::fractional);
+      const double alpha = uniform(0, 10) / 10.0;
+      const unsigned seed = unsigned(uniform(0, 1000));
+      const bool snap = uniform(0, 1) == 1;
+      Skeleton_3<K> again = s;
+      namespace np = phasemesh::parameters;
+      if (snap) {
+        const double d = uniform(0, 5) / 10.0;
+        phasemesh::snap_refine_3(s, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed).min_distance(d));
+        phasemesh::snap_refine_3(again, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed).min_distance(d));
+      } else {
+        phasemesh::refine_3(s, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed));
+        phasemesh::refine_3(again, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed));
+      }
+      // The invariants, legality aside (Snap Refine may make flat elements,
+      // as OOF3D's does; they still have positive volume).
+      REQUIRE(phasemesh::check_skeleton_3(s, np::illegal_elements_allowed(true)).problem == "");
+      // Determinism: the same seed gives the same skeleton.
+      CHECK(again.elements() == s.elements());
+      // The category volumes still sum to the voxels' (exactly under Epeck).
+      std::vector<Exact> sum(volume.number_of_categories(), Exact(0));
+      std::vector<std::pair<std::uint32_t, typename K::FT>> out;
+      for (const auto& t : s.elements()) {
+        phasemesh::category_volumes_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]), out);
+        for (const auto& [c, v] : out) sum[c] += phasemesh::internal::exact_value(v);
+      }
+      const Exact voxel = phasemesh::internal::exact_value(s.size()[0] * s.size()[1] * s.size()[2]) /
+                          Exact(double(nx * ny * nz));
+      for (std::size_t c = 0; c < sum.size(); ++c) {
+        const Exact expected = Exact(double(runs.voxel_counts()[c])) * voxel;
+        if constexpr (exact) CHECK(sum[c] == expected);
+        else CHECK(std::abs(CGAL::to_double(sum[c] - expected)) <= 1e-9 * CGAL::to_double(voxel) * double(nx * ny * nz));
       }
     }
-    CHECK(refined > 0);
-    CHECK(differing < refined / 3);
   }
 }

@@ -24,7 +24,11 @@
 // integer voxel coordinates, crossings by linear interpolation), so under
 // Epeck the volumes are exact and sum exactly to the tetrahedron's volume,
 // and over a skeleton each category's volumes sum exactly to its voxels'
-// volume. Under Epick they do so to round-off.
+// volume. Under Epick they do so to round-off: there a distance to a plane
+// within 1e-12 of the coordinates' magnitude counts as zero, so that a face
+// of T lying in a voxel plane up to round-off is decided alike by both
+// halves of the boundary (else a tiny tilt could keep one and drop the
+// other: a random sequence of refinements found such a tetrahedron).
 //
 // Homogeneity (homogeneity_3): H = max_c V_c / sum_c V_c (the sum of the
 // clipped volumes, so an element in one category has H = 1 exactly),
@@ -41,6 +45,7 @@
 #include <phasemesh/label_volume_3.h>
 #include <phasemesh/skeleton_3.h>
 
+#include <CGAL/Algebraic_structure_traits.h>
 #include <CGAL/Kernel_traits.h>
 #include <CGAL/number_utils.h>
 
@@ -196,6 +201,21 @@ public:
       normal_[f][2] = u[0] * v[1] - u[1] * v[0];
       offset_[f] = normal_[f][0] * a.x[0] + normal_[f][1] * a.x[1] + normal_[f][2] * a.x[2];
     }
+    // In floating point, a distance within round-off of zero counts as zero,
+    // so that a face of T that lies in a voxel plane up to round-off is
+    // decided the same way by both halves of the boundary (T's faces in the
+    // box, the box's faces in T); otherwise a tiny tilt can keep one half and
+    // drop the other. Exact number types keep exact zeros.
+    if constexpr (!CGAL::Algebraic_structure_traits<FT>::Is_exact::value) {
+      double scale = 1;
+      for (const P& v : t)
+        for (int k = 0; k < 3; ++k) scale = std::max(scale, std::abs(CGAL::to_double(v.x[k])));
+      box_tolerance_ = 1e-12 * scale;
+      for (int f = 0; f < 4; ++f)
+        tolerance_[f] = box_tolerance_ * (std::abs(CGAL::to_double(normal_[f][0])) +
+                                          std::abs(CGAL::to_double(normal_[f][1])) +
+                                          std::abs(CGAL::to_double(normal_[f][2])));
+    }
   }
 
   /// Six times the volume of T n [lo, hi] (componentwise). With
@@ -221,8 +241,8 @@ public:
     for (int f = 0; f < 4; ++f) {
       poly_ = {t_[tetrahedron_faces[f][0]], t_[tetrahedron_faces[f][1]], t_[tetrahedron_faces[f][2]]};
       for (int axis = 0; axis < 3 && !poly_.empty(); ++axis) {
-        clip_polygon(poly_, next_, [&](const P& p) { return lo[axis] - p.x[axis]; }, d_);
-        clip_polygon(next_, poly_, [&](const P& p) { return p.x[axis] - hi[axis]; }, d_);
+        clip_polygon(poly_, next_, [&](const P& p) { return snapped(lo[axis] - p.x[axis], box_tolerance_); }, d_);
+        clip_polygon(next_, poly_, [&](const P& p) { return snapped(p.x[axis] - hi[axis], box_tolerance_); }, d_);
       }
       total += cone_volume_6(poly_, origin);
     }
@@ -264,12 +284,19 @@ public:
 
 private:
   FT distance(int f, const P& p) const {
-    return normal_[f][0] * p.x[0] + normal_[f][1] * p.x[1] + normal_[f][2] * p.x[2] - offset_[f];
+    return snapped(normal_[f][0] * p.x[0] + normal_[f][1] * p.x[1] + normal_[f][2] * p.x[2] - offset_[f], tolerance_[f]);
+  }
+  static FT snapped(const FT& d, double tolerance) {
+    if constexpr (!CGAL::Algebraic_structure_traits<FT>::Is_exact::value)
+      if (std::abs(CGAL::to_double(d)) <= tolerance) return FT(0);
+    return d;
   }
 
   std::array<P, 4> t_;
   FT normal_[4][3];
   FT offset_[4];
+  double tolerance_[4] = {0, 0, 0, 0};
+  double box_tolerance_ = 0;
   std::vector<P> poly_, next_;
   std::vector<FT> d_;
 };
@@ -441,9 +468,10 @@ double segment_homogeneity_3(const Voxel_runs_3& runs, const Point& p, const Poi
 /// two voxels beside the corner, the one on the high side of the axis along
 /// which the segment moves less; on equal moves the axis after the plane's
 /// first in OOF3D's order: y in a z plane, x in a y plane, y in an x plane).
-/// If the categories along the path change exactly once, the point where
-/// they change (on a voxel plane, computed in the kernel's field type: exact
-/// under Epeck); otherwise nothing.
+/// Pieces shorter than 1e-12 of the segment (an end on a voxel plane up to
+/// round-off) are left out. If the categories along the path change exactly
+/// once, the point where they change (on a voxel plane, computed in the
+/// kernel's field type: exact under Epeck); otherwise nothing.
 template <class Point>
 std::optional<Point> segment_transition_point_3(const Voxel_runs_3& runs, const Point& p, const Point& q) {
   using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
@@ -496,7 +524,9 @@ std::optional<Point> segment_transition_point_3(const Voxel_runs_3& runs, const 
   long previous_voxel[3] = {0, 0, 0};
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
     const double t0 = cuts[i].t, t1 = cuts[i + 1].t;
-    if (!(t1 > t0)) continue;
+    // A piece within round-off of nothing (an end that lies on a voxel plane
+    // up to round-off) is no part of the path.
+    if (!(t1 - t0 > 1e-12)) continue;
     long v[3];
     for (int axis = 0; axis < 3; ++axis)
       v[axis] = std::min(n[axis] - 1, std::max(0L, long(std::floor(a[axis] + (b[axis] - a[axis]) * (0.5 * (t0 + t1))))));

@@ -52,7 +52,10 @@
 // - refinement_targets: Refinement_targets_3, default all elements;
 // - refinement_criterion: Refinement_criterion_3, default unconditionally;
 // - alpha: in [0, 1], default 0.3 (OOF3D's);
-// - random_seed: unsigned int, default 17.
+// - random_seed: unsigned int, default 17;
+// - visitor: a Modifier_visitor (phasemesh/modifier_visitor.h), told
+//   started, progress (once, when the new skeleton is built) and finished;
+//   one that throws before finished leaves the skeleton as it was.
 // Throws Invalid_parameter for a parameter out of range or a group that the
 // skeleton does not have, leaving the skeleton untouched (the new skeleton is
 // built aside and swapped in at the end: the strong guarantee).
@@ -66,6 +69,7 @@
 #include <phasemesh/internal/named_parameter_check.h>
 #include <phasemesh/internal/oof_random.h>
 #include <phasemesh/internal/refine_3/rule_tables_3.h>
+#include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/skeleton_3.h>
 
@@ -151,9 +155,10 @@ struct Refine_3_report {
 namespace internal {
 
 struct Refine_3_reads : Reads<internal_np::refinement_targets_t, internal_np::refinement_criterion_t,
-                              internal_np::alpha_t, CGAL::internal_np::random_seed_t> {};
+                              internal_np::alpha_t, CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t> {};
 struct Snap_refine_3_reads : Reads<internal_np::refinement_targets_t, internal_np::refinement_criterion_t,
-                                   internal_np::alpha_t, CGAL::internal_np::random_seed_t, internal_np::min_distance_t> {};
+                                   internal_np::alpha_t, CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t,
+                                   internal_np::min_distance_t> {};
 
 inline std::uint64_t segment_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -670,10 +675,15 @@ Refine_3_report refine_3_worker(Skeleton_3<K>& skeleton, const Voxel_runs_3& run
       (targets.kind == Kind::face_group && !g.face_groups.count(targets.group)))
     throw Invalid_parameter("the skeleton has no group named \"" + targets.group + "\" of that kind");
   if (runs.width() == 0) throw Invalid_parameter("refine_3 needs the skeleton's volume");
+  const char* name = snap_distance >= 0 ? "snap_refine_3" : "refine_3";
+  auto visitor = visitor_of(np);
+  unwrap_visitor(visitor).started(name);
   Refine_3_report report;
   Refine_3_worker<K> worker(skeleton, runs, targets, criterion, alpha, seed, snap_distance);
   Skeleton_3<K> refined = worker.run(report);
+  unwrap_visitor(visitor).progress(name, 1, 1);
   skeleton.swap(refined);
+  unwrap_visitor(visitor).finished(name);
   return report;
 }
 
