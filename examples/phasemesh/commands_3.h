@@ -187,15 +187,7 @@ inline phasemesh::Refinement_criterion_3 criterion_of(const std::string& text) {
                                        "': use unconditional, min-volume:T:UNIT, min-length:T:UNIT or min-area:T:UNIT "
                                        "(UNIT voxel, physical or fractional)");
   const std::string kind = text.substr(0, a), unit = text.substr(b + 1);
-  double threshold = 0;
-  try {
-    std::size_t used = 0;
-    threshold = std::stod(text.substr(a + 1, b - a - 1), &used);
-    if (used != b - a - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw phasemesh::Invalid_parameter("--criterion '" + text + "': the threshold is not a number");
-  }
-  if (!std::isfinite(threshold)) throw phasemesh::Invalid_parameter("--criterion: the threshold must be finite");
+  const double threshold = threshold_of(text.substr(a + 1, b - a - 1), "--criterion " + kind);
   phasemesh::Length_unit_3 u;
   if (unit == "voxel") u = phasemesh::Length_unit_3::voxel;
   else if (unit == "physical") u = phasemesh::Length_unit_3::physical;
@@ -234,24 +226,10 @@ inline phasemesh::Refinement_targets_3 targets_of(const std::string& text) {
         throw phasemesh::Invalid_parameter("--targets '" + text +
                                            "': choose the segments from selected-segments or selected-elements");
     }
-    try {
-      std::size_t used = 0;
-      const double t = std::stod(rest, &used);
-      if (used == rest.size() && std::isfinite(t)) return T::heterogeneous_segments(t, from);
-    } catch (const std::exception&) {
-    }
-    throw phasemesh::Invalid_parameter("--targets '" + text + "': the threshold is not a number");
+    return T::heterogeneous_segments(threshold_of(rest, "--targets heterogeneous-edges"), from);
   }
-  if (starts("heterogeneous:")) {
-    try {
-      std::size_t used = 0;
-      const std::string number = after("heterogeneous:");
-      const double t = std::stod(number, &used);
-      if (used == number.size() && std::isfinite(t)) return T::heterogeneous_elements(t);
-    } catch (const std::exception&) {
-    }
-    throw phasemesh::Invalid_parameter("--targets '" + text + "': the threshold is not a number");
-  }
+  if (starts("heterogeneous:"))
+    return T::heterogeneous_elements(threshold_of(after("heterogeneous:"), "--targets heterogeneous"));
   throw phasemesh::Invalid_parameter("unknown --targets '" + text +
                                      "': use all, heterogeneous:T, heterogeneous-edges:T[:selected-segments|:selected-elements], "
                                      "selected-edges, selected-faces, selected-elements, element-group:NAME, segment-group:NAME "

@@ -427,29 +427,16 @@ struct Refine_command {
     c->callback([this] { run(); });
   }
 
-  static double threshold_of(const std::string& text, const std::string& option) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != text.size() || !std::isfinite(value))
-      throw phasemesh::Invalid_parameter("--targets " + option + ": '" + text + "' is not a number");
-    return value;
-  }
-
   phasemesh::Refinement_targets parse_targets(const Mesh& mesh) const {
     const std::size_t colon = targets.find(':');
     const std::string kind = targets.substr(0, colon);
     const std::string argument = colon == std::string::npos ? "" : targets.substr(colon + 1);
     using T = phasemesh::Refinement_targets;
     if (kind == "all" && colon == std::string::npos) return T::all_elements();
-    if (kind == "heterogeneous") return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : threshold_of(argument, kind));
-    if (kind == "badly-shaped") return T::badly_shaped_elements(colon == std::string::npos ? 5.0 : threshold_of(argument, kind));
+    if (kind == "heterogeneous") return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : threshold_of(argument, "--targets " + kind));
+    if (kind == "badly-shaped") return T::badly_shaped_elements(colon == std::string::npos ? 5.0 : threshold_of(argument, "--targets " + kind));
     if (kind == "heterogeneous-segments")
-      return T::heterogeneous_segments(colon == std::string::npos ? 0.9 : threshold_of(argument, kind));
+      return T::heterogeneous_segments(colon == std::string::npos ? 0.9 : threshold_of(argument, "--targets " + kind));
     if (kind == "selected" && !argument.empty()) return T::selected_elements(read_indices(argument));
     if (kind == "group" && !argument.empty()) return T::selected_elements(group_indices(mesh, argument, false));
     throw phasemesh::Invalid_parameter("unknown --targets '" + targets +
@@ -557,7 +544,7 @@ struct Node_mover_command {
     if (targets == "all") return T::all_nodes();
     if (targets == "non-boundary") return T::non_boundary_nodes();
     if (kind == "heterogeneous")
-      return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : Refine_command::threshold_of(argument, kind));
+      return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : threshold_of(argument, "--targets " + kind));
     if (kind == "selected-nodes" && !argument.empty()) return T::selected_nodes(read_indices(argument));
     if (kind == "selected-elements" && !argument.empty()) return T::selected_elements(read_indices(argument));
     if (kind == "group" && !argument.empty()) return T::selected_nodes(group_indices(mesh, argument, true));
@@ -651,9 +638,9 @@ struct Topology_command {
     using T = phasemesh::Element_targets;
     if (targets == "all") return T::all_elements();
     if (kind == "heterogeneous")
-      return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : Refine_command::threshold_of(argument, kind));
+      return T::heterogeneous_elements(colon == std::string::npos ? 0.9 : threshold_of(argument, "--targets " + kind));
     if (kind == "badly-shaped")
-      return T::badly_shaped_elements(colon == std::string::npos ? 0.4 : Refine_command::threshold_of(argument, kind));
+      return T::badly_shaped_elements(colon == std::string::npos ? 0.4 : threshold_of(argument, "--targets " + kind));
     if (kind == "selected" && !argument.empty()) return T::selected_elements(read_indices(argument));
     if (kind == "group" && !argument.empty()) return T::selected_elements(group_indices(mesh, argument, false));
     throw phasemesh::Invalid_parameter("unknown --targets '" + targets +

@@ -25,12 +25,14 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -77,6 +79,21 @@ struct Image_options {
     return image;
   }
 };
+
+/// The finite number `text` is, for option `option` (e.g. "--targets
+/// heterogeneous"); throws Invalid_parameter naming both otherwise.
+inline double threshold_of(const std::string& text, const std::string& option) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(value))
+    throw phasemesh::Invalid_parameter(option + ": '" + text + "' is not a number");
+  return value;
+}
 
 /// Whether two paths name the same file: the same device and inode when both
 /// exist, the same path once links are followed otherwise.

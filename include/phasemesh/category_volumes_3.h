@@ -109,6 +109,14 @@ public:
     return {runs_.data() + row_begin_[r], runs_.data() + row_begin_[r + 1]};
   }
   std::size_t number_of_runs() const { return runs_.size(); }
+  /// The category of voxel (i, j, k): the run of row (j, k) holding i.
+  Category category(std::size_t i, std::size_t j, std::size_t k) const {
+    const auto [first, last] = row(j, k);
+    return (std::upper_bound(first, last, std::uint32_t(i),
+                             [](std::uint32_t x, const Run& run) { return x < run.begin; }) -
+            1)
+        ->category;
+  }
 
 private:
   std::size_t nx_, ny_, nz_;
@@ -405,6 +413,52 @@ Element_homogeneity_3 homogeneity_3(const Voxel_runs_3& runs, const Point& p0, c
   return {std::min(1.0, CGAL::to_double(volumes[best].second / total)), int(volumes[best].first)};
 }
 
+namespace internal {
+
+/// The pieces of the segment (a, b) (voxel units) between the voxel planes
+/// it crosses: cuts[i].t to cuts[i + 1].t of its parameter, each piece in
+/// voxel(i), the voxel holding the piece's midpoint (floor of the
+/// coordinates, so a segment lying in a voxel plane runs through the voxels
+/// on the plane's high side, clamped to the volume). Evaluated in double.
+struct Segment_voxel_path_3 {
+  struct Cut {
+    double t;   ///< the parameter along the segment
+    int axis;   ///< the axis of the plane crossed (-1 for the ends)
+    double plane; ///< its coordinate, in voxels
+  };
+  double a[3], b[3];
+  long n[3];
+  std::vector<Cut> cuts; // sorted by t, the ends included
+
+  template <class Point>
+  Segment_voxel_path_3(const Voxel_runs_3& runs, const Point& p, const Point& q)
+    : n{long(runs.width()), long(runs.height()), long(runs.depth())}, cuts{{0.0, -1, 0}, {1.0, -1, 0}} {
+    const auto& size = runs.physical_size();
+    const double pc[3] = {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
+    const double qc[3] = {CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z())};
+    for (int axis = 0; axis < 3; ++axis) {
+      a[axis] = pc[axis] * double(n[axis]) / size[axis];
+      b[axis] = qc[axis] * double(n[axis]) / size[axis];
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      const double d = b[axis] - a[axis];
+      if (d == 0) continue;
+      const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
+      for (double k = std::floor(lo) + 1; k < hi; k += 1) cuts.push_back({(k - a[axis]) / d, axis, k});
+    }
+    std::sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) { return x.t < y.t; });
+  }
+
+  /// The voxel of the piece from cuts[i] to cuts[i + 1].
+  void voxel(std::size_t i, long v[3]) const {
+    const double middle = 0.5 * (cuts[i].t + cuts[i + 1].t);
+    for (int axis = 0; axis < 3; ++axis)
+      v[axis] = std::min(n[axis] - 1, std::max(0L, long(std::floor(a[axis] + (b[axis] - a[axis]) * middle))));
+  }
+};
+
+} // namespace internal
+
 /// The homogeneity of the segment (p, q) (OOF3D's edge homogeneity): the
 /// segment is cut where it crosses a voxel plane, each piece lies in the voxel
 /// that contains its midpoint (floor of the coordinates in voxel units, so a
@@ -414,44 +468,28 @@ Element_homogeneity_3 homogeneity_3(const Voxel_runs_3& runs, const Point& p0, c
 template <class Point>
 double segment_homogeneity_3(const Voxel_runs_3& runs, const Point& p, const Point& q) {
   const auto& size = runs.physical_size();
-  const long n[3] = {long(runs.width()), long(runs.height()), long(runs.depth())};
-  const double a[3] = {CGAL::to_double(p.x()) * double(n[0]) / size[0], CGAL::to_double(p.y()) * double(n[1]) / size[1],
-                       CGAL::to_double(p.z()) * double(n[2]) / size[2]};
-  const double b[3] = {CGAL::to_double(q.x()) * double(n[0]) / size[0], CGAL::to_double(q.y()) * double(n[1]) / size[1],
-                       CGAL::to_double(q.z()) * double(n[2]) / size[2]};
-  std::vector<double> cuts = {0.0, 1.0};
-  for (int axis = 0; axis < 3; ++axis) {
-    const double d = b[axis] - a[axis];
-    if (d == 0) continue;
-    const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
-    for (double k = std::floor(lo) + 1; k < hi; k += 1) cuts.push_back((k - a[axis]) / d);
-  }
-  std::sort(cuts.begin(), cuts.end());
+  const internal::Segment_voxel_path_3 path(runs, p, q);
   std::vector<std::pair<std::uint32_t, double>> lengths;
   double total = 0;
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-    const double t0 = cuts[i], t1 = cuts[i + 1];
+  for (std::size_t i = 0; i + 1 < path.cuts.size(); ++i) {
+    const double t0 = path.cuts[i].t, t1 = path.cuts[i + 1].t;
     if (!(t1 > t0)) continue;
     long v[3];
+    path.voxel(i, v);
     double piece = 0;
     for (int axis = 0; axis < 3; ++axis) {
-      const double m = a[axis] + (b[axis] - a[axis]) * (0.5 * (t0 + t1));
-      v[axis] = std::min(n[axis] - 1, std::max(0L, long(std::floor(m))));
-      const double d = (b[axis] - a[axis]) * (t1 - t0) * size[axis] / double(n[axis]);
+      const double d = (path.b[axis] - path.a[axis]) * (t1 - t0) * size[axis] / double(path.n[axis]);
       piece += d * d;
     }
     piece = std::sqrt(piece);
-    // The voxel's category: the run of row (v1, v2) holding v0.
-    const auto [first, last] = runs.row(std::size_t(v[1]), std::size_t(v[2]));
-    const auto* r = std::upper_bound(first, last, std::uint32_t(v[0]),
-                                     [](std::uint32_t x, const Voxel_runs_3::Run& run) { return x < run.begin; }) - 1;
+    const std::uint32_t category = runs.category(std::size_t(v[0]), std::size_t(v[1]), std::size_t(v[2]));
     bool found = false;
     for (auto& l : lengths)
-      if (l.first == r->category) {
+      if (l.first == category) {
         l.second += piece;
         found = true;
       }
-    if (!found) lengths.emplace_back(r->category, piece);
+    if (!found) lengths.emplace_back(category, piece);
     total += piece;
   }
   if (!(total > 0)) return 1.0;
@@ -475,27 +513,9 @@ double segment_homogeneity_3(const Voxel_runs_3& runs, const Point& p, const Poi
 template <class Point>
 std::optional<Point> segment_transition_point_3(const Voxel_runs_3& runs, const Point& p, const Point& q) {
   using FT = typename CGAL::Kernel_traits<Point>::Kernel::FT;
-  const auto& size = runs.physical_size();
-  const long n[3] = {long(runs.width()), long(runs.height()), long(runs.depth())};
-  const FT pc[3] = {p.x(), p.y(), p.z()}, qc[3] = {q.x(), q.y(), q.z()};
-  double a[3], b[3];
-  for (int axis = 0; axis < 3; ++axis) {
-    a[axis] = CGAL::to_double(pc[axis]) * double(n[axis]) / size[axis];
-    b[axis] = CGAL::to_double(qc[axis]) * double(n[axis]) / size[axis];
-  }
-  struct Cut {
-    double t;
-    int axis;
-    double plane;
-  };
-  std::vector<Cut> cuts = {{0.0, -1, 0}, {1.0, -1, 0}};
-  for (int axis = 0; axis < 3; ++axis) {
-    const double d = b[axis] - a[axis];
-    if (d == 0) continue;
-    const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
-    for (double k = std::floor(lo) + 1; k < hi; k += 1) cuts.push_back({(k - a[axis]) / d, axis, k});
-  }
-  std::sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) { return x.t < y.t; });
+  const internal::Segment_voxel_path_3 path(runs, p, q);
+  const double* a = path.a;
+  const double* b = path.b;
   // The plane the segment lies in, if any, and its dependent in-plane axis.
   int plane_axis = -1;
   for (int axis = 0; axis < 3; ++axis)
@@ -511,25 +531,19 @@ std::optional<Point> segment_transition_point_3(const Voxel_runs_3& runs, const 
     dependent = 3 - plane_axis - independent;
   }
   auto category_at = [&](const long v[3]) {
-    const auto [first, last] = runs.row(std::size_t(v[1]), std::size_t(v[2]));
-    return (std::upper_bound(first, last, std::uint32_t(v[0]),
-                             [](std::uint32_t x, const Voxel_runs_3::Run& run) { return x < run.begin; }) -
-            1)
-        ->category;
+    return runs.category(std::size_t(v[0]), std::size_t(v[1]), std::size_t(v[2]));
   };
   long changes = 0;
   std::size_t at = 0;
   bool have = false;
   std::uint32_t previous = 0;
   long previous_voxel[3] = {0, 0, 0};
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-    const double t0 = cuts[i].t, t1 = cuts[i + 1].t;
+  for (std::size_t i = 0; i + 1 < path.cuts.size(); ++i) {
     // A piece within round-off of nothing (an end that lies on a voxel plane
     // up to round-off) is no part of the path.
-    if (!(t1 - t0 > 1e-12)) continue;
+    if (!(path.cuts[i + 1].t - path.cuts[i].t > 1e-12)) continue;
     long v[3];
-    for (int axis = 0; axis < 3; ++axis)
-      v[axis] = std::min(n[axis] - 1, std::max(0L, long(std::floor(a[axis] + (b[axis] - a[axis]) * (0.5 * (t0 + t1))))));
+    path.voxel(i, v);
     const std::uint32_t category = category_at(v);
     if (have && dependent >= 0 && v[dependent] != previous_voxel[dependent] &&
         v[3 - plane_axis - dependent] != previous_voxel[3 - plane_axis - dependent]) {
@@ -554,10 +568,12 @@ std::optional<Point> segment_transition_point_3(const Voxel_runs_3& runs, const 
     have = true;
   }
   if (changes != 1) return std::nullopt;
-  // The change is at the start of piece `at`: the last cut at that time.
-  const Cut& cut = cuts[at];
-  // t = (plane * voxel size - p) / (q - p) along the cut's axis, in FT.
-  const FT plane = FT(cut.plane) * FT(size[cut.axis]) / FT(double(n[cut.axis]));
+  // The change is at the start of piece `at`: t = (plane * voxel size - p) /
+  // (q - p) along the axis of the plane crossed there, in FT.
+  const auto& cut = path.cuts[at];
+  const auto& size = runs.physical_size();
+  const FT pc[3] = {p.x(), p.y(), p.z()}, qc[3] = {q.x(), q.y(), q.z()};
+  const FT plane = FT(cut.plane) * FT(size[cut.axis]) / FT(double(path.n[cut.axis]));
   const FT t = (plane - pc[cut.axis]) / (qc[cut.axis] - pc[cut.axis]);
   FT x[3];
   for (int axis = 0; axis < 3; ++axis) x[axis] = axis == cut.axis ? plane : pc[axis] + (qc[axis] - pc[axis]) * t;

@@ -73,11 +73,9 @@ void name_box_boundaries(Skeleton_3<K>& skeleton) {
     for (int i = 0; i < 4; ++i) {
       if (!skeleton.triangulation().is_infinite(c->neighbor(i))) continue;
       const auto& t = skeleton.element(std::uint32_t(e));
-      // Outward orientation: OOF3D's faces are listed counter-clockwise seen
-      // from outside, i.e. (a, b, c) with the fourth node on the negative side.
-      std::array<Node, 3> f = {t[(i + 1) & 3], t[(i + 2) & 3], t[(i + 3) & 3]};
-      if ((i & 1) == 0) std::swap(f[1], f[2]);
-      std::swap(f[1], f[2]);
+      // OOF3D's faces are listed counter-clockwise seen from outside.
+      const auto corners = Skeleton_3<K>::outward_face_corners(i);
+      const std::array<Node, 3> f = {t[corners[0]], t[corners[1]], t[corners[2]]};
       for (int a = 0; a < 3; ++a)
         for (int high = 0; high < 2; ++high) {
           const FT v = high ? size[a] : FT(0);
@@ -88,8 +86,6 @@ void name_box_boundaries(Skeleton_3<K>& skeleton) {
   }
   for (auto& entry : g.face_boundaries) std::sort(entry.second.begin(), entry.second.end());
   // Edges and corners: nodes fixed in two or three axes.
-  std::vector<Node> by_node(skeleton.number_of_nodes());
-  for (Node n = 0; n < skeleton.number_of_nodes(); ++n) by_node[n] = n;
   for (int a = 0; a < 3; ++a)
     for (int b = a + 1; b < 3; ++b) {
       const int along = 3 - a - b;

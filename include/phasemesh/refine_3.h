@@ -258,7 +258,7 @@ public:
       }
       // A parent in one category has children in that category alone (H = 1
       // exactly): their homogeneity need not be measured.
-      const auto parent = homogeneity_3(runs_, points_[t[0]], points_[t[1]], points_[t[2]], points_[t[3]]);
+      const Element_homogeneity_3 parent = old_homogeneity(e);
       const bool uniform = parent.homogeneity == 1.0 && parent.category >= 0;
       const Rule_3_alternative* best = nullptr;
       double best_energy = 0;
@@ -370,10 +370,9 @@ private:
     const Vec3 n = cross(scaled(b) - scaled(a), scaled(c) - scaled(a));
     return 0.5 * std::sqrt(dot(n, n)) > criterion_.threshold;
   }
-  // Whether local edge k of element e is too short (or too long) to mark.
-  bool unmarkable(std::uint32_t e, int k) const {
-    const auto& t = old_.element(e);
-    const auto p = tetrahedron_doubles(old_.point(t[0]), old_.point(t[1]), old_.point(t[2]), old_.point(t[3]));
+  // Whether local edge k of the element with corners p is too short (or too
+  // long) to mark.
+  static bool unmarkable(const std::array<Vec3, 4>& p, int k) {
     static constexpr int opposite[6] = {5, 3, 4, 1, 2, 0};
     auto mid = [&](int edge) {
       const Vec3 &a = p[tetrahedron_edges[edge][0]], &b = p[tetrahedron_edges[edge][1]];
@@ -387,8 +386,20 @@ private:
   void mark_element(std::uint32_t e) {
     if (!element_passes(e)) return;
     const auto& t = old_.element(e);
+    const auto p = tetrahedron_doubles(old_.point(t[0]), old_.point(t[1]), old_.point(t[2]), old_.point(t[3]));
     for (int k = 0; k < 6; ++k)
-      if (!unmarkable(e, k)) marks_.insert(segment_key(t[tetrahedron_edges[k][0]], t[tetrahedron_edges[k][1]]));
+      if (!unmarkable(p, k)) marks_.insert(segment_key(t[tetrahedron_edges[k][0]], t[tetrahedron_edges[k][1]]));
+  }
+  // The homogeneity of old element e, measured once (by the heterogeneous
+  // target, or when the element is refined).
+  const Element_homogeneity_3& old_homogeneity(std::uint32_t e) {
+    if (old_homogeneity_.empty()) old_homogeneity_.assign(old_.number_of_elements(), {0.0, unknown_category});
+    Element_homogeneity_3& h = old_homogeneity_[e];
+    if (h.category == unknown_category) {
+      const auto& t = old_.element(e);
+      h = homogeneity_3(runs_, old_.point(t[0]), old_.point(t[1]), old_.point(t[2]), old_.point(t[3]));
+    }
+    return h;
   }
   void mark_segment(Node a, Node b) {
     if (segment_passes(a, b)) marks_.insert(segment_key(a, b));
@@ -413,11 +424,8 @@ private:
       for (std::uint32_t e : g.element_groups.at(targets_.group)) mark_element(e);
       break;
     case Kind::heterogeneous_elements:
-      for (std::uint32_t e = 0; e < old_.number_of_elements(); ++e) {
-        const auto& t = old_.element(e);
-        const auto h = homogeneity_3(runs_, old_.point(t[0]), old_.point(t[1]), old_.point(t[2]), old_.point(t[3]));
-        if (h.homogeneity < targets_.threshold) mark_element(e);
-      }
+      for (std::uint32_t e = 0; e < old_.number_of_elements(); ++e)
+        if (old_homogeneity(e).homogeneity < targets_.threshold) mark_element(e);
       break;
     case Kind::selected_segments:
       for (const auto& s : g.selected_segments) mark_segment(s[0], s[1]);
@@ -648,6 +656,8 @@ private:
   // category), unknown_category for the others.
   static constexpr int unknown_category = -2;
   std::vector<Element_homogeneity_3> known_;
+  std::vector<Element_homogeneity_3> old_homogeneity_; // measured lazily
+
 };
 
 } // namespace internal

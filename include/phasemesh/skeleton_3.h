@@ -132,7 +132,7 @@ public:
     }
     return *this;
   }
-  Skeleton_3(Skeleton_3&& other) noexcept { swap(other); }
+  Skeleton_3(Skeleton_3&& other) noexcept : Skeleton_3() { swap(other); }
   Skeleton_3& operator=(Skeleton_3&& other) noexcept {
     swap(other);
     return *this;
@@ -196,6 +196,15 @@ public:
 
   Skeleton_3_groups& groups() { return groups_; }
   const Skeleton_3_groups& groups() const { return groups_; }
+
+  /// The local corners of the face opposite corner i of a positively
+  /// oriented tetrahedron, counter-clockwise seen from outside (the order of
+  /// OOF3D's boundary faces; CGAL's infinite cell across that face lists
+  /// them in this order before the infinite vertex).
+  static std::array<int, 3> outward_face_corners(int i) {
+    if (i & 1) return {(i + 1) & 3, (i + 3) & 3, (i + 2) & 3};
+    return {(i + 1) & 3, (i + 2) & 3, (i + 3) & 3};
+  }
 
   /// The mobility OOF3D gives a node made at p in a box of this size.
   Mobility_3 mobility_at(const Point_3& p) const {
@@ -316,10 +325,10 @@ private:
         tds.set_adjacency(c, i, d, j);
         a += 2;
       } else {
-        // CGAL orders cell vertices positively; the infinite cell across
-        // face i of c lists the face reversed, then the infinite vertex.
-        const Vertex_handle v0 = c->vertex((i + 1) & 3), v1 = c->vertex((i + 2) & 3), v2 = c->vertex((i + 3) & 3);
-        const Cell_handle ic = (i & 1) ? tds.create_cell(v0, v2, v1, infinite) : tds.create_cell(v0, v1, v2, infinite);
+        // The infinite cell across face i of c: the face seen from outside,
+        // then the infinite vertex (a positively oriented cell for CGAL).
+        const auto f = outward_face_corners(i);
+        const Cell_handle ic = tds.create_cell(c->vertex(f[0]), c->vertex(f[1]), c->vertex(f[2]), infinite);
         ic->info() = std::numeric_limits<Element_index>::max();
         tds.set_adjacency(c, i, ic, 3);
         infinite->set_cell(ic);
@@ -345,14 +354,11 @@ private:
   // Whether tetrahedra s and t list their faces i and j with the same
   // orientation (as seen from outside the face's own element).
   static bool same_orientation(const Element& s, int i, const Element& t, int j) {
-    // The face's nodes in the cyclic order CGAL gives face i of a
-    // positively oriented cell: (i+1, i+2, i+3) for odd i, reversed for even.
-    auto oriented = [](const Element& e, int k) {
-      std::array<Node_index, 3> f = {e[(k + 1) & 3], e[(k + 2) & 3], e[(k + 3) & 3]};
-      if ((k & 1) == 0) std::swap(f[1], f[2]);
-      return f;
+    auto outward = [](const Element& e, int k) {
+      const auto f = outward_face_corners(k);
+      return std::array<Node_index, 3>{e[f[0]], e[f[1]], e[f[2]]};
     };
-    const auto a = oriented(s, i), b = oriented(t, j);
+    const auto a = outward(s, i), b = outward(t, j);
     // a and b have the same nodes; the same cyclic order means the same orientation.
     for (int r = 0; r < 3; ++r)
       if (a[0] == b[r]) return a[1] == b[(r + 1) % 3];
