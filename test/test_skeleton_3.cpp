@@ -339,6 +339,18 @@ TEMPLATE_TEST_CASE("3D skeletons: the reader refuses what is not a skeleton; JSO
     CHECK_THROWS_AS(read(j), phasemesh::Format_error);
   }
   {
+    // Found by fuzz/fuzz_skeleton_3_json.cpp: tetrahedra whose vertex and
+    // edge counts break the Euler relation, on which TDS_3's own check
+    // asserts; a Format_error naming the structure, not a CGAL exception.
+    const std::string path = test_data("fuzz-regressions/skeleton_3_euler.json");
+    try {
+      phasemesh::read_skeleton_3_json<K>(path);
+      FAIL("the file was read");
+    } catch (const phasemesh::Format_error& e) {
+      CHECK(std::string(e.what()).find("valid triangulation data structure") != std::string::npos);
+    }
+  }
+  {
     nlohmann::json j = base; // one element twice
     j["elements"].push_back(j["elements"][0]);
     CHECK_THROWS_AS(read(j), phasemesh::Format_error);

@@ -26,6 +26,7 @@
 #include <phasemesh/skeleton_3.h>
 
 #include <CGAL/Algebraic_structure_traits.h>
+#include <CGAL/exceptions.h>
 
 #include <cmath>
 #include <sstream>
@@ -57,7 +58,18 @@ Skeleton_check check_skeleton_3(const Skeleton_3<K>& skeleton, const NamedParame
     for (std::uint32_t n = 0; n < skeleton.number_of_nodes(); ++n)
       if (!in_element[n]) return fail("node ", n, " is in no element");
   }
-  if (!tr.tds().is_valid()) return fail("the tetrahedra do not form a valid triangulation data structure");
+  // TDS_3's check asserts (CGAL throws Failure_exception) on some broken
+  // structures, such as a vertex whose link is not a sphere (the Euler
+  // relation fails): that is a refusal here, not an error.
+  bool valid = false;
+  try {
+    valid = tr.tds().is_valid();
+  } catch (const CGAL::Failure_exception&) {
+    valid = false;
+  }
+  if (!valid)
+    return fail("the tetrahedra do not form a valid triangulation data structure (for example, blocks of elements "
+                "that meet only at a node or a segment)");
   if (tr.number_of_vertices() != skeleton.number_of_nodes())
     return fail("the triangulation has ", tr.number_of_vertices(), " vertices for ", skeleton.number_of_nodes(), " nodes");
   if (tr.number_of_finite_cells() != skeleton.number_of_elements())

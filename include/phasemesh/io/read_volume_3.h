@@ -94,67 +94,97 @@ inline bool is_slice_image_name(const std::string& name) {
   return false;
 }
 
-inline Label_volume_3 read_raw_volume(const std::string& header_path, const Image_read_options& options) {
-  if (options.threshold_grey)
-    throw Invalid_parameter("a raw category volume holds categories already: a grey threshold does not apply");
-  const std::vector<unsigned char> text = read_file_bytes(header_path);
+/// A raw volume's header, parsed (see the file comment). `where` names the
+/// header in errors.
+struct Raw_volume_header {
+  std::string file;          ///< the raw file, as the header names it
+  std::size_t n[3] = {0, 0, 0};
+  bool has_size = false;
+  double size[3] = {0, 0, 0};
+  nlohmann::json groups_of_category;
+};
+
+inline Raw_volume_header parse_raw_volume_header(const unsigned char* text, std::size_t length,
+                                                 const std::string& where, const Image_read_options& options) {
   nlohmann::json header;
   try {
-    header = nlohmann::json::parse(text.begin(), text.end());
+    header = nlohmann::json::parse(text, text + length);
   } catch (const nlohmann::json::exception& e) {
-    throw Format_error(header_path + ": not JSON (" + e.what() + ")");
+    throw Format_error(where + ": not JSON (" + e.what() + ")");
   }
-  auto bad = [&](const std::string& what) { return Format_error(header_path + ": " + what); };
+  auto bad = [&](const std::string& what) { return Format_error(where + ": " + what); };
   if (!header.is_object()) throw bad("the header must be a JSON object");
   if (!header.contains("file") || !header["file"].is_string()) throw bad("no \"file\" (the raw file's name)");
   if (header.contains("dtype") && header["dtype"] != "uint8")
     throw bad("dtype " + header["dtype"].dump() + " is not supported (only uint8)");
   if (!header.contains("isize") || !header["isize"].is_array() || header["isize"].size() != 3)
     throw bad("\"isize\" must be [nx, ny, nz]");
-  std::size_t n[3];
+  Raw_volume_header h;
+  h.file = header["file"].get<std::string>();
   for (int a = 0; a < 3; ++a) {
     const auto& v = header["isize"][a];
     if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > (long long)max_image_side)
       throw bad("\"isize\" must hold three positive integers of at most " + std::to_string(max_image_side));
-    n[a] = std::size_t(v.get<long long>());
+    h.n[a] = std::size_t(v.get<long long>());
   }
-  if (double(n[0]) * double(n[1]) * double(n[2]) > double(options.max_pixels))
-    throw bad("the volume has " + std::to_string(n[0] * n[1] * n[2]) + " voxels, above the limit of " +
+  if (double(h.n[0]) * double(h.n[1]) * double(h.n[2]) > double(options.max_pixels))
+    throw bad("the volume has " + std::to_string(h.n[0] * h.n[1] * h.n[2]) + " voxels, above the limit of " +
               std::to_string(options.max_pixels) + "; raise the limit if the machine has the memory");
-  std::filesystem::path raw = std::filesystem::path(header["file"].get<std::string>());
-  if (raw.is_relative()) raw = std::filesystem::path(header_path).parent_path() / raw;
-  const std::vector<unsigned char> bytes = read_file_bytes(raw.string());
-  const std::size_t count = n[0] * n[1] * n[2];
-  if (bytes.size() != count)
-    throw Format_error(raw.string() + ": a " + std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " +
-                       std::to_string(n[2]) + " uint8 volume has " + std::to_string(count) + " bytes, the file " +
-                       std::to_string(bytes.size()));
-  Label_volume_3 volume(n[0], n[1], n[2], std::vector<Label_volume_3::Category>(bytes.begin(), bytes.end()));
   if (header.contains("size")) {
     const auto& s = header["size"];
     if (!s.is_array() || s.size() != 3 || !s[0].is_number() || !s[1].is_number() || !s[2].is_number())
       throw bad("\"size\" must be [X, Y, Z]");
+    h.has_size = true;
+    for (int a = 0; a < 3; ++a) h.size[a] = s[a].get<double>();
+  }
+  if (header.contains("groups_of_category")) {
+    if (!header["groups_of_category"].is_object()) throw bad("\"groups_of_category\" must be an object");
+    h.groups_of_category = header["groups_of_category"];
+  }
+  return h;
+}
+
+/// The volume of a parsed header over the raw bytes; `where` names the
+/// header in errors, `raw_name` the raw file.
+inline Label_volume_3 raw_volume(const Raw_volume_header& h, const std::vector<unsigned char>& bytes,
+                                 const std::string& where, const std::string& raw_name) {
+  auto bad = [&](const std::string& what) { return Format_error(where + ": " + what); };
+  const std::size_t count = h.n[0] * h.n[1] * h.n[2];
+  if (bytes.size() != count)
+    throw Format_error(raw_name + ": a " + std::to_string(h.n[0]) + " x " + std::to_string(h.n[1]) + " x " +
+                       std::to_string(h.n[2]) + " uint8 volume has " + std::to_string(count) + " bytes, the file " +
+                       std::to_string(bytes.size()));
+  Label_volume_3 volume(h.n[0], h.n[1], h.n[2], std::vector<Label_volume_3::Category>(bytes.begin(), bytes.end()));
+  if (h.has_size) {
     try {
-      volume.set_physical_size(s[0].get<double>(), s[1].get<double>(), s[2].get<double>());
+      volume.set_physical_size(h.size[0], h.size[1], h.size[2]);
     } catch (const Invalid_parameter& e) {
       throw bad(e.what());
     }
   }
-  if (header.contains("groups_of_category") && header["groups_of_category"].is_object()) {
+  if (h.groups_of_category.is_object()) {
     std::vector<std::string> names(volume.number_of_categories());
-    for (auto it = header["groups_of_category"].begin(); it != header["groups_of_category"].end(); ++it) {
-      std::size_t c = 0;
-      try {
-        c = std::stoul(it.key());
-      } catch (...) {
+    for (auto it = h.groups_of_category.begin(); it != h.groups_of_category.end(); ++it) {
+      const std::string& key = it.key();
+      if (key.empty() || key.size() > 9 || !std::all_of(key.begin(), key.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
         throw bad("\"groups_of_category\" keys must be category numbers");
-      }
+      const std::size_t c = std::stoul(key);
       if (c < names.size() && it.value().is_array() && !it.value().empty() && it.value()[0].is_string())
         names[c] = it.value()[0].get<std::string>();
     }
     volume.set_category_names(std::move(names));
   }
   return volume;
+}
+
+inline Label_volume_3 read_raw_volume(const std::string& header_path, const Image_read_options& options) {
+  if (options.threshold_grey)
+    throw Invalid_parameter("a raw category volume holds categories already: a grey threshold does not apply");
+  const std::vector<unsigned char> text = read_file_bytes(header_path);
+  const Raw_volume_header h = parse_raw_volume_header(text.data(), text.size(), header_path, options);
+  std::filesystem::path raw = std::filesystem::path(h.file);
+  if (raw.is_relative()) raw = std::filesystem::path(header_path).parent_path() / raw;
+  return raw_volume(h, read_file_bytes(raw.string()), header_path, raw.string());
 }
 
 inline std::string colour_name(std::uint32_t c) {

@@ -206,8 +206,8 @@ Skeleton_3<K> read_skeleton_3_json_text(const std::string& text, Skeleton_3_file
     info->isize = {0, 0, 0};
     if (ms.contains("isize") && ms["isize"].is_array() && ms["isize"].size() == 3)
       for (int a = 0; a < 3; ++a)
-        if (ms["isize"][a].is_number_integer() && ms["isize"][a].get<long long>() > 0)
-          info->isize[a] = std::size_t(ms["isize"][a].get<long long>());
+        if (ms["isize"][a].is_number_integer() && ms["isize"][a].template get<long long>() > 0)
+          info->isize[a] = std::size_t(ms["isize"][a].template get<long long>());
   }
   return skeleton;
 }
