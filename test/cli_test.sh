@@ -564,7 +564,7 @@ assert n == m and n in (41 * 41, 42 * 42), (n, m)
 PY
 then ok; else bad "concurrent runs mixed their outputs"; fi
 
-# --- 3D: grid3d, refine3d, stats3d -----------------------------------------
+# --- 3D: grid3d, refine3d, the node movers, stats3d -------------------------
 v3="$data/oof3d/5color_stack.tif"
 out=$("$tool" grid3d "$v3" --nx 4 --ny 4 --nz 4 -o "$work/g3.json" -o "$work/g3.vtu" -o "$work/g3.msh" -o "$work/g3.inp" 2>"$work/err")
 if [ $? -eq 0 ] && [ ! -s "$work/err" ] && "$python" - "$out" <<'PY'
@@ -606,6 +606,40 @@ PY
 then ok; else bad "snap-refine3d: $out $(cat "$work/err")"; fi
 out=$("$tool" stats3d --volume "$data/oof3d/categories_5color_6070737caf.json" --skeleton "$work/r3.json" --csv "$work/r3.csv")
 if [ $? -eq 0 ] && [ "$(wc -l < "$work/r3.csv")" -eq 1940 ]; then ok; else bad "stats3d: $out"; fi
+# The node movers: with OOF3D's seed and single-precision positions,
+# surface-smooth3d repeats OOF3D's surfacesmooth1 reference node for node.
+ref3="$testdir/data/oof3d-reference/skeletons"
+out=$("$tool" surface-smooth3d --volume "$data/oof3d/categories_bluegreen_3a387c3334.json" --skeleton "$ref3/modgroups_bg.json" \
+      --alpha 1 --gamma 0.1 --iterations 20 --float-positions -o "$work/ss3.json" -o "$work/ss3.vtu" 2>"$work/err")
+if [ $? -eq 0 ] && "$python" - "$work/ss3.json" "$ref3/surfacesmooth1.json" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1]))["nodes"]
+b = json.load(open(sys.argv[2]))["nodes"]
+assert len(a) == len(b) == 125 and a == b
+PY
+then ok; else bad "surface-smooth3d: $out $(cat "$work/err")"; fi
+if "$python" "$testdir/check_mesh_files.py" "$work/ss3.vtu" 125 tetra=320; then ok; else bad "surface-smooth3d output"; fi
+# Anneal the grid, then smooth the annealed skeleton (a grid node is at its
+# neighbours' mean already).
+for step in "anneal3d --delta 0.5 --targets heterogeneous:0.95 g3 a3" "smooth3d --targets all --alpha 0.7 a3 m3"; do
+  set -- $step
+  mover="$1 $2 $3 $4 $5"; from=$6; to=$7
+  # shellcheck disable=SC2086
+  out=$("$tool" $mover --volume "$v3" --skeleton "$work/$from.json" --iterations 2 -o "$work/$to.json" 2>"$work/err")
+  if [ $? -eq 0 ] && "$python" - "$out" "$work/$to.json" "$work/$from.json" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+a = json.load(open(sys.argv[2])); b = json.load(open(sys.argv[3]))
+assert s["nodes"] == 125 and s["tetrahedra"] == 320 and s["illegal"] == 0, s
+assert a["elements"] == b["elements"] and a["nodes"] != b["nodes"]
+# Nodes on the box's faces stay on them.
+for p, q in zip(a["nodes"], b["nodes"]):
+    for k in range(3):
+        if q[k] in (0.0, 20.0):
+            assert p[k] == q[k], (p, q)
+PY
+  then ok; else bad "$mover: $out $(cat "$work/err")"; fi
+done
 for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
             "grid3d $v3 --nx 4 --ny 4 --nz 4 --arrangement liberal -o $work/bad3.json" \
             "grid3d $data/small.ppm $data/two_circles.png --nx 2 --ny 2 --nz 2 -o $work/bad3.json" \
@@ -615,7 +649,12 @@ for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
             "refine3d --volume $data/small.ppm --skeleton $work/g3.json -o $work/bad3.json" \
             "refine3d --volume $v3 --skeleton $work/g3.vtu -o $work/bad3.json" \
             "refine3d --volume $v3 --skeleton $work/g3.json -o $work/g3.json" \
-            "snap-refine3d --volume $v3 --skeleton $work/g3.json --min-distance -1 -o $work/bad3.json"; do
+            "snap-refine3d --volume $v3 --skeleton $work/g3.json --min-distance -1 -o $work/bad3.json" \
+            "anneal3d --volume $v3 --skeleton $work/g3.json --delta 0 -o $work/bad3.json" \
+            "anneal3d --volume $v3 --skeleton $work/g3.json --targets node-group:none -o $work/bad3.json" \
+            "smooth3d --volume $v3 --skeleton $work/g3.json --targets bogus -o $work/bad3.json" \
+            "smooth3d --volume $v3 --skeleton $work/g3.json --alpha 2 -o $work/bad3.json" \
+            "surface-smooth3d --volume $v3 --skeleton $work/g3.json --gamma 1.5 -o $work/bad3.json"; do
   # shellcheck disable=SC2086
   "$tool" $args >/dev/null 2>"$work/err"
   st=$?

@@ -5,14 +5,18 @@
 // against OOF3D's refinement results (CHK3D-3).
 #include "test_support.h"
 
+#include <phasemesh/anneal_3.h>
 #include <phasemesh/category_volumes_3.h>
 #include <phasemesh/energy_3.h>
+#include <phasemesh/fix_illegal_3.h>
 #include <phasemesh/grid_skeleton_3.h>
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
 #include <phasemesh/is_valid_skeleton_3.h>
 #include <phasemesh/modifier_visitor.h>
+#include <phasemesh/pin_nodes_3.h>
 #include <phasemesh/refine_3.h>
+#include <phasemesh/smooth_3.h>
 
 #include <catch2/catch.hpp>
 
@@ -76,6 +80,60 @@ std::set<std::array<std::uint32_t, 3>> faces_of(const Skeleton_3<K>& s) {
 std::array<std::uint32_t, 3> rotated_to_smallest(std::array<std::uint32_t, 3> f) {
   while (!(f[0] < f[1] && f[0] < f[2])) std::rotate(f.begin(), f.begin() + 1, f.end());
   return f;
+}
+
+/// The mean effective energy of a 3D skeleton's elements at alpha.
+template <class K>
+double mean_energy_3(const Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& runs, double alpha) {
+  double sum = 0;
+  for (const auto& t : s.elements()) {
+    const auto &a = s.point(t[0]), &b = s.point(t[1]), &c = s.point(t[2]), &d = s.point(t[3]);
+    sum += phasemesh::effective_energy_3(alpha, phasemesh::homogeneity_3(runs, a, b, c, d).homogeneity,
+                                         phasemesh::Oof3d_shape_energy_3()(a, b, c, d));
+  }
+  return sum / double(s.number_of_elements());
+}
+
+/// OOF3D's random modifier references (CHK3D-4): the start, the modifier and
+/// its parameters (without the seed), and the alpha the energy is taken at.
+struct Mover_3_case {
+  const char* result;
+  const char* start;
+  double alpha;
+  int modifier; // 0 anneal_3, 1 smooth_3, 2 surface_smooth_3
+  phasemesh::Node_targets_3 targets;
+  double delta;
+  std::size_t iterations;
+};
+
+std::vector<Mover_3_case> mover_3_cases() {
+  using T = phasemesh::Node_targets_3;
+  return {{"anneal", "modbase", 0.6, 0, T::all_nodes(), 1.0, 5},
+          {"anneal_2", "modgroups2", 0.7, 0, T::node_group("#5959f3"), 1.0, 50},
+          {"anneal_3", "modgroups_bg", 0.7, 0, T::element_group("#a1fc93"), 0.25, 20},
+          {"anneal_4", "modgroups", 0.8, 0, T::heterogeneous_elements(0.95), 1.0, 10},
+          {"smooth0", "annealed", 0.0, 1, T::all_nodes(), 0, 5},
+          {"smooth1", "annealed", 0.7, 1, T::all_nodes(), 0, 5},
+          {"surfacesmooth1", "modgroups_bg", 1.0, 2, T::all_nodes(), 0, 20},
+          {"surfacesmooth2", "modgroups_bg", 0.6, 2, T::all_nodes(), 0, 20}};
+}
+
+template <class K>
+phasemesh::Node_move_report run_mover_3(const Mover_3_case& c, Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& runs,
+                                        unsigned seed, bool float_positions) {
+  namespace np = phasemesh::parameters;
+  const auto control = phasemesh::Iteration_control::fixed(c.iterations);
+  switch (c.modifier) {
+  case 0:
+    return phasemesh::anneal_3(s, runs, np::node_targets(c.targets).alpha(c.alpha).delta(c.delta).iteration_control(control)
+                                            .random_seed(seed).float_positions(float_positions));
+  case 1:
+    return phasemesh::smooth_3(s, runs, np::node_targets(c.targets).alpha(c.alpha).iteration_control(control)
+                                            .random_seed(seed).float_positions(float_positions));
+  default:
+    return phasemesh::surface_smooth_3(s, runs, np::alpha(c.alpha).gamma(0.1).iteration_control(control)
+                                                    .random_seed(seed).float_positions(float_positions));
+  }
 }
 
 Label_volume_3 five_colour_volume() { return phasemesh::read_label_volume_3(bundled("oof3d/categories_5color_6070737caf.json")); }
@@ -751,8 +809,8 @@ TEMPLATE_TEST_CASE("CHK3D-3: Snap Refine on OOF3D's bluegreen and 5color skeleto
   }
 }
 
-TEMPLATE_TEST_CASE("3D random sequences: Refine and Snap Refine keep every invariant on random volumes",
-                   "[refine3][random3]", PHASEMESH_TEST_KERNELS) {
+TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine and the node movers keep every invariant on random volumes",
+                   "[refine3][mover3][random3]", PHASEMESH_TEST_KERNELS) {
   using K = TestType;
   using T = phasemesh::Refinement_targets_3;
   using C = phasemesh::Refinement_criterion_3;
@@ -790,34 +848,8 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine and Snap Refine keep every invar
     phasemesh::make_grid_skeleton_3(s, volume, std::size_t(uniform(1, 3)), std::size_t(uniform(1, 3)), std::size_t(uniform(1, 2)),
                                     phasemesh::parameters::arrangement(uniform(0, 1) ? phasemesh::Arrangement::moderate
                                                                                      : phasemesh::Arrangement::middling));
-    for (int step = 0; step < (exact ? 2 : 3); ++step) {
-      INFO("step " << step);
-      const int which = uniform(0, 4);
-      const T targets = which == 0 ? T::all_elements()
-                        : which == 1 ? T::heterogeneous_elements(0.9)
-                        : which == 2 ? T::heterogeneous_segments(1.0)
-                        : which == 3 ? T::heterogeneous_elements(1.0)
-                                     : T::all_elements();
-      const C criterion = uniform(0, 1) ? C::unconditionally() : C::minimum_volume(0.05, U::fractional);
-      const double alpha = uniform(0, 10) / 10.0;
-      const unsigned seed = unsigned(uniform(0, 1000));
-      const bool snap = uniform(0, 1) == 1;
-      Skeleton_3<K> again = s;
-      namespace np = phasemesh::parameters;
-      if (snap) {
-        const double d = uniform(0, 5) / 10.0;
-        phasemesh::snap_refine_3(s, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed).min_distance(d));
-        phasemesh::snap_refine_3(again, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed).min_distance(d));
-      } else {
-        phasemesh::refine_3(s, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed));
-        phasemesh::refine_3(again, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed));
-      }
-      // The invariants, legality aside (Snap Refine may make flat elements,
-      // as OOF3D's does; they still have positive volume).
-      REQUIRE(phasemesh::check_skeleton_3(s, np::illegal_elements_allowed(true)).problem == "");
-      // Determinism: the same seed gives the same skeleton.
-      CHECK(again.elements() == s.elements());
-      // The category volumes still sum to the voxels' (exactly under Epeck).
+    // The category volumes still sum to the voxels' (exactly under Epeck).
+    auto conserved = [&] {
       std::vector<Exact> sum(volume.number_of_categories(), Exact(0));
       std::vector<std::pair<std::uint32_t, typename K::FT>> out;
       for (const auto& t : s.elements()) {
@@ -831,6 +863,354 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine and Snap Refine keep every invar
         if constexpr (exact) CHECK(sum[c] == expected);
         else CHECK(std::abs(CGAL::to_double(sum[c] - expected)) <= 1e-9 * CGAL::to_double(voxel) * double(nx * ny * nz));
       }
+    };
+    for (int step = 0; step < (exact ? 2 : 3); ++step) {
+      INFO("step " << step);
+      namespace np = phasemesh::parameters;
+      // One step in three moves nodes (Anneal, Smooth or Surface Smooth).
+      if (uniform(0, 2) == 0) {
+        const int mover = uniform(0, 2);
+        const unsigned seed = unsigned(uniform(0, 1000));
+        const double alpha = uniform(0, 10) / 10.0, temperature = uniform(0, 1) ? 0.0 : 0.01;
+        const auto control = phasemesh::Iteration_control::fixed(std::size_t(uniform(1, 2)));
+        const std::vector<typename K::Point_3> before = [&] {
+          std::vector<typename K::Point_3> p;
+          for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) p.push_back(s.point(v));
+          return p;
+        }();
+        const double delta = uniform(1, 10) / 10.0;
+        Skeleton_3<K> again = s;
+        auto run = [&](Skeleton_3<K>& x) {
+          if (mover == 0)
+            phasemesh::anneal_3(x, runs, np::alpha(alpha).temperature(temperature).delta(delta)
+                                             .iteration_control(control).random_seed(seed));
+          else if (mover == 1)
+            phasemesh::smooth_3(x, runs, np::alpha(alpha).temperature(temperature).iteration_control(control).random_seed(seed));
+          else
+            phasemesh::surface_smooth_3(x, runs, np::alpha(alpha).temperature(temperature).gamma(0.5)
+                                                     .iteration_control(control).random_seed(seed));
+        };
+        run(s);
+        run(again);
+        REQUIRE(phasemesh::check_skeleton_3(s, np::illegal_elements_allowed(true)).problem == "");
+        CHECK(again.elements() == s.elements());
+        for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) {
+          CHECK(again.point(v) == s.point(v));
+          const auto m = s.mobility(v);
+          if (m & 1) CHECK(s.point(v).x() == before[v].x());
+          if (m & 2) CHECK(s.point(v).y() == before[v].y());
+          if (m & 4) CHECK(s.point(v).z() == before[v].z());
+        }
+        conserved();
+        continue;
+      }
+      const int which = uniform(0, 4);
+      const T targets = which == 0 ? T::all_elements()
+                        : which == 1 ? T::heterogeneous_elements(0.9)
+                        : which == 2 ? T::heterogeneous_segments(1.0)
+                        : which == 3 ? T::heterogeneous_elements(1.0)
+                                     : T::all_elements();
+      const C criterion = uniform(0, 1) ? C::unconditionally() : C::minimum_volume(0.05, U::fractional);
+      const double alpha = uniform(0, 10) / 10.0;
+      const unsigned seed = unsigned(uniform(0, 1000));
+      const bool snap = uniform(0, 1) == 1;
+      Skeleton_3<K> again = s;
+      if (snap) {
+        const double d = uniform(0, 5) / 10.0;
+        phasemesh::snap_refine_3(s, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed).min_distance(d));
+        phasemesh::snap_refine_3(again, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed).min_distance(d));
+      } else {
+        phasemesh::refine_3(s, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed));
+        phasemesh::refine_3(again, runs, np::refinement_targets(targets).refinement_criterion(criterion).alpha(alpha).random_seed(seed));
+      }
+      // The invariants, legality aside (Snap Refine may make flat elements,
+      // as OOF3D's does; they still have positive volume).
+      REQUIRE(phasemesh::check_skeleton_3(s, np::illegal_elements_allowed(true)).problem == "");
+      // Determinism: the same seed gives the same skeleton.
+      CHECK(again.elements() == s.elements());
+      conserved();
     }
   }
+}
+
+TEMPLATE_TEST_CASE("CHK3D-4: Anneal, Smooth and Surface Smooth repeat OOF3D's runs node for node", "[mover3][oof3d][chk3d4]",
+                   PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  // With OOF3D's seed (17) and positions rounded to floats as OOF3D's VTK
+  // points hold them, every node of the eight random references comes out
+  // where OOF3D put it. Under Epeck (slow category volumes) the cheapest.
+  for (const Mover_3_case& c : mover_3_cases()) {
+    if (exact && std::string(c.result) != "surfacesmooth2") continue;
+    INFO(c.result);
+    phasemesh::Skeleton_3_file_info info;
+    Skeleton_3<K> s = phasemesh::read_skeleton_3_json<K>(reference_3(c.start), &info);
+    const Label_volume_3 volume = category_map_of(info, s);
+    const phasemesh::Voxel_runs_3 runs(volume);
+    const Skeleton_3<K> expected = phasemesh::read_skeleton_3_json<K>(reference_3(c.result));
+    const Skeleton_3<K> start = s;
+    const auto report = run_mover_3(c, s, runs, 17, true);
+    REQUIRE(s.number_of_nodes() == expected.number_of_nodes());
+    std::size_t same = 0;
+    for (std::uint32_t n = 0; n < s.number_of_nodes(); ++n) same += s.point(n) == expected.point(n);
+    CHECK(same == s.number_of_nodes());
+    CHECK(s.elements() == start.elements());
+    CHECK(report.accepted > 0);
+    CHECK(report.iterations == c.iterations);
+    CHECK(phasemesh::check_skeleton_3(s).problem == "");
+    // The properties are the measures of the final positions.
+    for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+      const auto& t = s.element(e);
+      const auto h = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
+      CHECK(s.homogeneity(e) == h.homogeneity);
+      CHECK(s.category(e) == h.category);
+      CHECK(s.shape_energy(e) == phasemesh::Oof3d_shape_energy_3()(s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3])));
+    }
+    // The energy it reports is the mean effective energy's sum.
+    CHECK(report.energy_after / double(s.number_of_elements()) ==
+          Approx(mean_energy_3(s, runs, c.alpha)).epsilon(1e-12));
+    CHECK(report.energy_before / double(s.number_of_elements()) ==
+          Approx(mean_energy_3(start, runs, c.alpha)).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("CHK3D-4: the 3D movers against OOF3D's realisation, over seeds", "[mover3][oof3d][chk3d4]") {
+  using K = phasemesh_test::Epick;
+  // The median over seeds 1-4 (1-16 with PHASEMESH_LONG_TESTS) of the mean
+  // effective energy, against OOF3D's one realisation (seed 17). At 16 seeds
+  // (doc/method_3.md section 8) every median is within 1 % of OOF3D's but
+  // Surface Smooth at alpha 1 (2.5 % above; OOF3D's realisation is our seed
+  // 17 exactly, below 15 of the 16 seeds): held to 3 % there.
+  const unsigned seeds = std::getenv("PHASEMESH_LONG_TESTS") ? 16 : 4;
+  for (const Mover_3_case& c : mover_3_cases()) {
+    INFO(c.result);
+    phasemesh::Skeleton_3_file_info info;
+    const Skeleton_3<K> start = phasemesh::read_skeleton_3_json<K>(reference_3(c.start), &info);
+    const Label_volume_3 volume = category_map_of(info, start);
+    const phasemesh::Voxel_runs_3 runs(volume);
+    const double oof3d = mean_energy_3(phasemesh::read_skeleton_3_json<K>(reference_3(c.result)), runs, c.alpha);
+    std::vector<double> energies;
+    for (unsigned seed = 1; seed <= seeds; ++seed) {
+      Skeleton_3<K> s = start;
+      run_mover_3(c, s, runs, seed, false);
+      REQUIRE(phasemesh::check_skeleton_3(s).problem == "");
+      energies.push_back(mean_energy_3(s, runs, c.alpha));
+    }
+    std::sort(energies.begin(), energies.end());
+    const double median = (energies[(seeds - 1) / 2] + energies[seeds / 2]) / 2;
+    CHECK(median <= oof3d * (std::string(c.result) == "surfacesmooth1" ? 1.03 : 1.01));
+    CHECK(energies.front() < mean_energy_3(start, runs, c.alpha));
+  }
+}
+
+TEMPLATE_TEST_CASE("3D movers: fixed coordinates, pins, determinism, refusals and the strong guarantee",
+                   "[mover3][errors]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  namespace np = phasemesh::parameters;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  // A 4x4x4 grid on 5color; under Epeck (slow category volumes) a 3x3x3
+  // grid on a 6^3 volume holding a ball.
+  const Label_volume_3 volume = [&] {
+    if (!exact) return five_colour_volume();
+    std::vector<std::uint32_t> voxels(216);
+    for (int k = 0; k < 6; ++k)
+      for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 6; ++i)
+          voxels[i + 6 * (j + 6 * k)] = (i - 2.5) * (i - 2.5) + (j - 3) * (j - 3) + (k - 2) * (k - 2) < 5 ? 1 : 0;
+    return Label_volume_3(6, 6, 6, voxels);
+  }();
+  const phasemesh::Voxel_runs_3 runs(volume);
+  Skeleton_3<K> base;
+  const std::size_t n = exact ? 3 : 4;
+  phasemesh::make_grid_skeleton_3(base, volume, n, n, n);
+  for (std::uint32_t v = 0; v < base.number_of_nodes(); v += 7) base.set_pinned(v, true);
+  const auto control = phasemesh::Iteration_control::fixed(exact ? 1 : 3);
+  for (int modifier = 0; modifier < 3; ++modifier) {
+    INFO("modifier " << modifier);
+    // The grid is near a minimum of the energy, and a grid node is at the
+    // mean of its neighbours: start from a grid shaken at a temperature.
+    Skeleton_3<K> start = base;
+    phasemesh::anneal_3(start, runs, np::delta(1.0).temperature(0.05).iteration_control(phasemesh::Iteration_control::fixed(2)).random_seed(3));
+    Skeleton_3<K> s = start, again = start;
+    auto run = [&](Skeleton_3<K>& x) {
+      if (modifier == 0) return phasemesh::anneal_3(x, runs, np::delta(exact ? 0.3 : 2.0).iteration_control(control).random_seed(5));
+      if (modifier == 1) return phasemesh::smooth_3(x, runs, np::alpha(0.3).iteration_control(control).random_seed(5));
+      return phasemesh::surface_smooth_3(x, runs, np::gamma(0.5).alpha(0.8).iteration_control(control).random_seed(5));
+    };
+    const auto report = run(s);
+    run(again);
+    CHECK(report.accepted > 0);
+    CHECK(report.energy_after <= report.energy_before + 1e-12 * std::abs(report.energy_before));
+    REQUIRE(phasemesh::check_skeleton_3(s).problem == "");
+    std::size_t moved = 0;
+    for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) {
+      const auto &p = s.point(v), &q = start.point(v);
+      CHECK(again.point(v) == p); // determinism
+      moved += p != q;
+      if (start.pinned(v)) CHECK(p == q);
+      const auto m = start.mobility(v);
+      if (m & 1) CHECK(p.x() == q.x());
+      if (m & 2) CHECK(p.y() == q.y());
+      if (m & 4) CHECK(p.z() == q.z());
+      CHECK(s.mobility(v) == m);
+      CHECK(s.pinned(v) == base.pinned(v));
+    }
+    CHECK(moved > 0);
+  }
+  // Refusals leave the skeleton as it was.
+  Skeleton_3<K> s = base;
+  using T = phasemesh::Node_targets_3;
+  CHECK_THROWS_AS(phasemesh::anneal_3(s, runs, np::delta(0.0)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::anneal_3(s, runs, np::delta(1e6)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::smooth_3(s, runs, np::alpha(-0.1)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::smooth_3(s, runs, np::temperature(-1.0)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::smooth_3(s, runs, np::node_targets(T::node_group("absent"))), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::smooth_3(s, runs, np::node_targets(T::heterogeneous_elements(1.5))), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::surface_smooth_3(s, runs, np::gamma(0.0)), phasemesh::Invalid_parameter);
+  Label_volume_3 other = volume;
+  other.set_physical_size(20, 20, 40);
+  const phasemesh::Voxel_runs_3 other_runs(other);
+  CHECK_THROWS_AS(phasemesh::smooth_3(s, other_runs), phasemesh::Invalid_parameter);
+  struct Throwing : phasemesh::Modifier_visitor {
+    void progress(const char*, std::size_t, std::size_t) { throw std::runtime_error("stop"); }
+  };
+  CHECK_THROWS_AS(phasemesh::anneal_3(s, runs, np::visitor(Throwing{})), std::runtime_error);
+  CHECK_THROWS_AS(phasemesh::surface_smooth_3(s, runs, np::visitor(Throwing{})), std::runtime_error);
+  CHECK(s.elements() == base.elements());
+  for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) CHECK(s.point(v) == base.point(v));
+}
+
+TEST_CASE("3D pinning: OOF3D's Pin Nodes tests", "[pin3][oof3d]") {
+  using K = phasemesh_test::Epick;
+  // OOF3D's TEST3D/skeleton_pinnodes_test.py, BlueGreen444: a 4x4x4
+  // moderate grid on bluegreen.
+  const Label_volume_3 bluegreen = phasemesh::read_label_volume_3(bundled("oof3d/categories_bluegreen_3a387c3334.json"));
+  const phasemesh::Voxel_runs_3 runs(bluegreen);
+  Skeleton_3<K> grid;
+  phasemesh::make_grid_skeleton_3(grid, bluegreen, 4, 4, 4);
+  {
+    Skeleton_3<K> s = grid;
+    CHECK(phasemesh::pin_internal_boundary_nodes_3(s, runs) == 25);
+    CHECK(phasemesh::pinned_nodes_3(s) == std::vector<std::uint32_t>{1, 7, 11, 17, 21, 27, 31, 37, 41, 47, 51, 57, 61,
+                                                                      67, 71, 77, 81, 87, 91, 97, 101, 107, 111, 117, 121});
+  }
+  {
+    // The elements of the auto group '#a1fc93' (dominant category #a1fc93):
+    // 88 nodes in all, 74 on the group's boundary, 14 inside.
+    Skeleton_3<K> s = grid;
+    for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+      const auto& t = s.element(e);
+      const int c = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3])).category;
+      if (c >= 0 && bluegreen.category_names()[std::size_t(c)] == "#a1fc93") s.groups().selected_elements.push_back(e);
+    }
+    const std::pair<phasemesh::Pin_coverage_3, std::size_t> expected[] = {
+        {phasemesh::Pin_coverage_3::all, 88}, {phasemesh::Pin_coverage_3::exterior, 74}, {phasemesh::Pin_coverage_3::interior, 14}};
+    for (const auto& [coverage, count] : expected) {
+      phasemesh::unpin_all_nodes_3(s);
+      phasemesh::pin_selected_elements_3(s, coverage);
+      CHECK(phasemesh::pinned_nodes_3(s).size() == count);
+    }
+  }
+  // PinTest222: a 2x2x2 moderate grid on a 10^3 microstructure.
+  Label_volume_3 one(10, 10, 10, std::vector<std::uint32_t>(1000, 0));
+  Skeleton_3<K> small;
+  phasemesh::make_grid_skeleton_3(small, one, 2, 2, 2);
+  {
+    Skeleton_3<K> s = small;
+    s.groups().selected_segments = {{11, 23}, {23, 17}};
+    phasemesh::pin_selected_segments_3(s);
+    CHECK(phasemesh::pinned_nodes_3(s) == std::vector<std::uint32_t>{11, 17, 23});
+    phasemesh::invert_pinned_nodes_3(s);
+    CHECK(phasemesh::pinned_nodes_3(s).size() == 24);
+    phasemesh::unpin_all_nodes_3(s);
+    CHECK(phasemesh::pinned_nodes_3(s).empty());
+  }
+  {
+    Skeleton_3<K> s = small;
+    s.groups().selected_faces = {{24, 15, 21}, {15, 12, 21}, {12, 15, 3}, {15, 6, 3}, {7, 6, 15},
+                                 {16, 7, 15},  {25, 16, 15}, {15, 24, 25}, {21, 12, 9}, {12, 3, 9}};
+    const std::pair<phasemesh::Pin_coverage_3, std::vector<std::uint32_t>> expected[] = {
+        {phasemesh::Pin_coverage_3::all, {3, 6, 7, 9, 12, 15, 16, 21, 24, 25}},
+        {phasemesh::Pin_coverage_3::exterior, {3, 6, 7, 9, 16, 21, 24, 25}},
+        {phasemesh::Pin_coverage_3::interior, {12, 15}}};
+    for (const auto& [coverage, nodes] : expected) {
+      phasemesh::unpin_all_nodes_3(s);
+      phasemesh::pin_selected_faces_3(s, coverage);
+      CHECK(phasemesh::pinned_nodes_3(s) == nodes);
+    }
+    s.groups().selected_nodes = {10};
+    phasemesh::unpin_all_nodes_3(s);
+    phasemesh::pin_selected_nodes_3(s);
+    CHECK(phasemesh::pinned_nodes_3(s) == std::vector<std::uint32_t>{10});
+    phasemesh::pin_selected_nodes_3(s, false);
+    CHECK(phasemesh::pinned_nodes_3(s).empty());
+    CHECK_THROWS_AS(phasemesh::pin_nodes_3(s, {3, 27}), phasemesh::Invalid_parameter);
+    CHECK(phasemesh::pinned_nodes_3(s).empty()); // nothing pinned when one index is bad
+  }
+  // Pinned nodes never move; Refine keeps them pinned.
+  {
+    Skeleton_3<K> s = grid;
+    phasemesh::pin_internal_boundary_nodes_3(s, runs);
+    const Skeleton_3<K> before = s;
+    phasemesh::anneal_3(s, runs, phasemesh::parameters::iteration_control(phasemesh::Iteration_control::fixed(2)));
+    for (std::uint32_t n : phasemesh::pinned_nodes_3(before)) CHECK(s.point(n) == before.point(n));
+    phasemesh::refine_3(s, runs);
+    CHECK(phasemesh::pinned_nodes_3(s) == phasemesh::pinned_nodes_3(before));
+  }
+}
+
+TEMPLATE_TEST_CASE("3D Fix Illegal: illegal tetrahedra made legal again, pinned nodes kept", "[fix3][errors]",
+                   PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  using Point = typename K::Point_3;
+  Label_volume_3 one(6, 6, 6, std::vector<std::uint32_t>(216, 0));
+  Skeleton_3<K> grid;
+  phasemesh::make_grid_skeleton_3(grid, one, 3, 3, 3);
+  auto illegal_count = [](const Skeleton_3<K>& s) {
+    std::size_t n = 0;
+    for (const auto& t : s.elements())
+      n += phasemesh::is_illegal_tetrahedron(s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
+    return n;
+  };
+  // Push interior nodes through their neighbours: inverted elements.
+  Skeleton_3<K> s = grid;
+  std::vector<std::uint32_t> interior;
+  for (std::uint32_t n = 0; n < s.number_of_nodes(); ++n)
+    if (s.mobility(n) == 0) interior.push_back(n);
+  REQUIRE(interior.size() == 8);
+  s.move_node(interior[0], Point(s.point(interior[0]).x() + 2.5, s.point(interior[0]).y(), s.point(interior[0]).z()));
+  s.move_node(interior[7], Point(s.point(interior[7]).x(), s.point(interior[7]).y() - 2.2, s.point(interior[7]).z()));
+  const std::size_t before = illegal_count(s);
+  REQUIRE(before > 0);
+  CHECK(!phasemesh::check_skeleton_3(s)); // inverted elements: not even a skeleton
+  Skeleton_3<K> pinned = s;
+  const Skeleton_3<K> broken = s;
+  const auto report = phasemesh::fix_illegal_3(s);
+  CHECK(report.illegal_before == before);
+  CHECK(report.remaining == 0);
+  CHECK(report.moves > 0);
+  CHECK(illegal_count(s) == 0);
+  CHECK(phasemesh::check_skeleton_3(s).problem == "");
+  CHECK(s.elements() == broken.elements());
+  // The same seed, the same result.
+  Skeleton_3<K> again = broken;
+  phasemesh::fix_illegal_3(again);
+  for (std::uint32_t n = 0; n < s.number_of_nodes(); ++n) CHECK(again.point(n) == s.point(n));
+  // Pinned nodes stay; a throwing visitor leaves the skeleton as it was.
+  for (std::uint32_t n = 0; n < pinned.number_of_nodes(); ++n)
+    if (n != interior[0] && n != interior[7]) pinned.set_pinned(n, true);
+  phasemesh::fix_illegal_3(pinned);
+  for (std::uint32_t n = 0; n < pinned.number_of_nodes(); ++n)
+    if (pinned.pinned(n)) CHECK(pinned.point(n) == broken.point(n));
+  struct Throwing : phasemesh::Modifier_visitor {
+    void progress(const char*, std::size_t, std::size_t) { throw std::runtime_error("stop"); }
+  };
+  Skeleton_3<K> t = broken;
+  CHECK_THROWS_AS(phasemesh::fix_illegal_3(t, phasemesh::parameters::visitor(Throwing{})), std::runtime_error);
+  for (std::uint32_t n = 0; n < t.number_of_nodes(); ++n) CHECK(t.point(n) == broken.point(n));
+  // A legal skeleton is left as it is.
+  Skeleton_3<K> legal = grid;
+  const auto none = phasemesh::fix_illegal_3(legal);
+  CHECK(none.illegal_before == 0);
+  CHECK(none.passes == 0);
 }

@@ -8,6 +8,7 @@
 
 #include "tool.h"
 
+#include <phasemesh/anneal_3.h>
 #include <phasemesh/category_volumes_3.h>
 #include <phasemesh/energy_3.h>
 #include <phasemesh/grid_skeleton_3.h>
@@ -15,6 +16,7 @@
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
 #include <phasemesh/refine_3.h>
+#include <phasemesh/smooth_3.h>
 
 #include <chrono>
 #include <fstream>
@@ -280,6 +282,91 @@ struct Refine3d_command {
     const auto parameters = np::refinement_targets(t).refinement_criterion(k).alpha(alpha).random_seed(seed);
     if (snap) phasemesh::snap_refine_3(in.skeleton, runs, parameters.min_distance(min_distance));
     else phasemesh::refine_3(in.skeleton, runs, parameters);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info); });
+    std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;
+  }
+};
+
+/// --targets all | selected-nodes | node-group:NAME | selected-elements | heterogeneous:T | element-group:NAME
+inline phasemesh::Node_targets_3 node_targets_of(const std::string& text) {
+  using T = phasemesh::Node_targets_3;
+  auto after = [&](const char* prefix) { return text.substr(std::string(prefix).size()); };
+  auto starts = [&](const char* prefix) { return text.rfind(prefix, 0) == 0; };
+  if (text == "all") return T::all_nodes();
+  if (text == "selected-nodes") return T::selected_nodes();
+  if (text == "selected-elements") return T::selected_elements();
+  if (starts("node-group:")) return T::node_group(after("node-group:"));
+  if (starts("element-group:")) return T::element_group(after("element-group:"));
+  if (starts("heterogeneous:"))
+    return T::heterogeneous_elements(threshold_of(after("heterogeneous:"), "--targets heterogeneous"));
+  throw phasemesh::Invalid_parameter("unknown --targets '" + text +
+                                     "': use all, selected-nodes, node-group:NAME, selected-elements, heterogeneous:T "
+                                     "or element-group:NAME");
+}
+
+/// anneal3d, smooth3d and surface-smooth3d: OOF3D's node movers.
+struct Move3d_command {
+  enum class Mover { anneal, smooth, surface_smooth };
+  Volume_options volume;
+  Outputs outputs{{"json", "vtu", "msh", "inp"}};
+  std::string skeleton, targets = "all";
+  double alpha = 0.3, temperature = 0, delta = 1.0, gamma = 0.1;
+  std::size_t iterations = 5;
+  unsigned int seed = 17;
+  bool float_positions = false;
+  Mover mover = Mover::anneal;
+
+  void add_to(CLI::App& app, Mover m) {
+    mover = m;
+    CLI::App* c = nullptr;
+    if (mover == Mover::anneal) {
+      c = app.add_subcommand("anneal3d", "move the nodes of a 3D skeleton by random steps kept when the energy drops, "
+                                         "as OOF3D's Anneal");
+      c->add_option("--delta", delta, "the Gaussian step's width, in voxels along each axis (default 1)");
+    } else if (mover == Mover::smooth) {
+      c = app.add_subcommand("smooth3d", "move each node of a 3D skeleton to the mean of its neighbours when the "
+                                         "energy does not rise, as OOF3D's Smooth");
+    } else {
+      c = app.add_subcommand("surface-smooth3d", "move the nodes on the phase boundaries of a 3D skeleton towards "
+                                                 "their neighbours on them, as OOF3D's Surface Smooth");
+      c->add_option("--gamma", gamma, "how far towards the neighbours' mean, in (0, 1] (default 0.1)");
+    }
+    volume.add_to(*c, false);
+    c->add_option("--skeleton", skeleton, "the 3D skeleton (.json)")->required();
+    if (mover != Mover::surface_smooth)
+      c->add_option("--targets", targets,
+                    "all (default), selected-nodes, node-group:NAME, selected-elements, heterogeneous:T, "
+                    "element-group:NAME (the nodes of those elements; selections and groups from the skeleton file)");
+    c->add_option("--alpha", alpha, "weight of homogeneity against shape in the energy (default 0.3)");
+    c->add_option("--temperature", temperature, "keep a move that raises the energy by dE with probability "
+                                                "exp(-dE/T) (default 0)");
+    c->add_option("--iterations", iterations, "number of iterations (default 5)");
+    c->add_option("--seed", seed, "seed of OOF3D's generator (default 17, OOF3D's)");
+    c->add_flag("--float-positions", float_positions,
+                "round every moved node to single precision, as OOF3D stores positions (with seed 17 this repeats "
+                "OOF3D's runs node for node)");
+    outputs.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    const auto t = node_targets_of(targets);
+    std::vector<std::string> inputs = volume.paths;
+    inputs.push_back(skeleton);
+    outputs.check(inputs);
+    Skeleton_3_input in = Skeleton_3_input::read(skeleton, volume);
+    const auto start = std::chrono::steady_clock::now();
+    const phasemesh::Voxel_runs_3 runs(*in.volume);
+    namespace np = phasemesh::parameters;
+    const auto common = np::alpha(alpha)
+                            .temperature(temperature)
+                            .iteration_control(phasemesh::Iteration_control::fixed(iterations))
+                            .random_seed(seed)
+                            .float_positions(float_positions);
+    if (mover == Mover::anneal) phasemesh::anneal_3(in.skeleton, runs, common.node_targets(t).delta(delta));
+    else if (mover == Mover::smooth) phasemesh::smooth_3(in.skeleton, runs, common.node_targets(t));
+    else phasemesh::surface_smooth_3(in.skeleton, runs, common.gamma(gamma));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info); });
     std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;

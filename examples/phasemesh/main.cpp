@@ -715,6 +715,10 @@ int main(int argc, char** argv) {
   Refine3d_command refine3d, snap_refine3d;
   refine3d.add_to(app, false);
   snap_refine3d.add_to(app, true);
+  Move3d_command anneal3d, smooth3d, surface_smooth3d;
+  anneal3d.add_to(app, Move3d_command::Mover::anneal);
+  smooth3d.add_to(app, Move3d_command::Mover::smooth);
+  surface_smooth3d.add_to(app, Move3d_command::Mover::surface_smooth);
   Stats3d_command stats3d;
   stats3d.add_to(app);
   signals::install();

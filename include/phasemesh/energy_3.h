@@ -16,6 +16,10 @@
 //   kernel's Orientation_3, exact under Epick's filtered predicates), or a
 //   face corner whose squared cosine is within 2 DBL_EPSILON of 1, or a
 //   dihedral angle whose cosine is within DBL_EPSILON of +-1.
+// - is_suspect_tetrahedron: OOF3D's suspect(): a face corner whose squared
+//   cosine is within 2e-6 of 1, or a dihedral angle whose cosine is within
+//   1e-6 of +-1 (a nearly flat element; node movers refuse a move that makes
+//   more of them).
 // - dihedral_angles_3: the six dihedral angles in degrees (statistics).
 // The energies and the angle tests are evaluated in double, as OOF3D does.
 #ifndef PHASEMESH_ENERGY_3_H
@@ -163,6 +167,23 @@ bool is_illegal_tetrahedron(const Point& p0, const Point& p1, const Point& p2, c
   for (double cosine : dihedral_cosines(p))
     if (std::isnan(cosine) || std::abs(1.0 - cosine) <= DBL_EPSILON || std::abs(1.0 + cosine) <= DBL_EPSILON)
       return true;
+  return false;
+}
+
+/// OOF3D's suspect test (see the file comment).
+template <class Point>
+bool is_suspect_tetrahedron(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
+  using namespace internal;
+  const auto p = tetrahedron_doubles(p0, p1, p2, p3);
+  for (const auto& f : tetrahedron_faces)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = p[f[(k + 1) % 3]] - p[f[k]], v = p[f[(k + 2) % 3]] - p[f[k]];
+      const double uu = dot(u, u), vv = dot(v, v), uv = dot(u, v);
+      const double cos2 = uu > 0 && vv > 0 ? uv * uv / (uu * vv) : 1.0;
+      if (1.0 - cos2 < 2e-6) return true;
+    }
+  for (double cosine : dihedral_cosines(p))
+    if (std::isnan(cosine) || 1.0 - cosine < 1e-6 || 1.0 + cosine < 1e-6) return true;
   return false;
 }
 

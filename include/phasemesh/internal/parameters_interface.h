@@ -44,6 +44,9 @@ PHASEMESH_add_named_parameter(split_method_t, split_method, split_method)
 PHASEMESH_add_named_parameter(rationalizers_t, rationalizers, rationalizers)
 PHASEMESH_add_named_parameter(gamma_t, gamma, gamma)
 
+// The 3D node movers (phasemesh/anneal_3.h, smooth_3.h); the others as above
+PHASEMESH_add_named_parameter(float_positions_t, float_positions, float_positions)
+
 // The automatic skeleton (phasemesh/auto_skeleton.h)
 PHASEMESH_add_named_parameter(maxscale_t, maxscale, maxscale)
 PHASEMESH_add_named_parameter(minscale_t, minscale, minscale)
