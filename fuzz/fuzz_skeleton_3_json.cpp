@@ -2,9 +2,10 @@
 // reader. A file it accepts is a skeleton (the reader runs check_skeleton_3,
 // illegal elements allowed): check_skeleton_3 must agree, the skeleton must
 // write back and read again to the same nodes and elements, and Refine,
-// Snap Refine, Anneal, Smooth or Surface Smooth, chosen by the input's
-// length, must run on it over a volume of the file's voxel counts without a
-// crash (a phasemesh::Error is a clean refusal) and leave a valid skeleton.
+// Snap Refine, Anneal, Smooth, Snap Nodes or Surface Smooth, chosen by the
+// input's length, must run on it over a volume of the file's voxel counts
+// without a crash (a phasemesh::Error is a clean refusal) and leave a valid
+// skeleton.
 #include <phasemesh/anneal_3.h>
 #include <phasemesh/category_volumes_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
@@ -13,6 +14,7 @@
 #include <phasemesh/refine_3.h>
 #include <phasemesh/skeleton_3.h>
 #include <phasemesh/smooth_3.h>
+#include <phasemesh/snap_nodes_3.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -53,11 +55,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const phasemesh::Voxel_runs_3 runs(volume);
     using T = phasemesh::Refinement_targets_3;
     const auto once = phasemesh::Iteration_control::fixed(1);
-    switch (size % 5) {
+    switch (size % 6) {
     case 0: phasemesh::refine_3(skeleton, runs, np::refinement_targets(T::heterogeneous_elements(0.9))); break;
     case 1: phasemesh::snap_refine_3(skeleton, runs, np::refinement_targets(T::heterogeneous_elements(0.9))); break;
     case 2: phasemesh::anneal_3(skeleton, runs, np::iteration_control(once)); break;
     case 3: phasemesh::smooth_3(skeleton, runs, np::iteration_control(once)); break;
+    case 4: phasemesh::snap_nodes_3(skeleton, runs); break;
     default: phasemesh::surface_smooth_3(skeleton, runs, np::iteration_control(once)); break;
     }
   } catch (const phasemesh::Error&) {

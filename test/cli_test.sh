@@ -619,6 +619,15 @@ assert len(a) == len(b) == 125 and a == b
 PY
 then ok; else bad "surface-smooth3d: $out $(cat "$work/err")"; fi
 if "$python" "$testdir/check_mesh_files.py" "$work/ss3.vtu" 125 tetra=320; then ok; else bad "surface-smooth3d output"; fi
+out=$("$tool" snap-nodes3d --volume "$data/oof3d/5color_stack.tif" --skeleton "$ref3/modbase.json" --alpha 1 \
+      -o "$work/sn3.json" 2>"$work/err")
+if [ $? -eq 0 ] && "$python" - "$work/sn3.json" "$ref3/snapnodes.json" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1]))["nodes"]
+b = json.load(open(sys.argv[2]))["nodes"]
+assert len(a) == len(b) == 125 and a == b
+PY
+then ok; else bad "snap-nodes3d: $out $(cat "$work/err")"; fi
 # Anneal the grid, then smooth the annealed skeleton (a grid node is at its
 # neighbours' mean already).
 for step in "anneal3d --delta 0.5 --targets heterogeneous:0.95 g3 a3" "smooth3d --targets all --alpha 0.7 a3 m3"; do
@@ -654,7 +663,8 @@ for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
             "anneal3d --volume $v3 --skeleton $work/g3.json --targets node-group:none -o $work/bad3.json" \
             "smooth3d --volume $v3 --skeleton $work/g3.json --targets bogus -o $work/bad3.json" \
             "smooth3d --volume $v3 --skeleton $work/g3.json --alpha 2 -o $work/bad3.json" \
-            "surface-smooth3d --volume $v3 --skeleton $work/g3.json --gamma 1.5 -o $work/bad3.json"; do
+            "surface-smooth3d --volume $v3 --skeleton $work/g3.json --gamma 1.5 -o $work/bad3.json" \
+            "snap-nodes3d --volume $v3 --skeleton $work/g3.json --targets node-group:x -o $work/bad3.json"; do
   # shellcheck disable=SC2086
   "$tool" $args >/dev/null 2>"$work/err"
   st=$?

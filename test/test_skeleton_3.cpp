@@ -17,6 +17,7 @@
 #include <phasemesh/pin_nodes_3.h>
 #include <phasemesh/refine_3.h>
 #include <phasemesh/smooth_3.h>
+#include <phasemesh/snap_nodes_3.h>
 
 #include <catch2/catch.hpp>
 
@@ -100,7 +101,7 @@ struct Mover_3_case {
   const char* result;
   const char* start;
   double alpha;
-  int modifier; // 0 anneal_3, 1 smooth_3, 2 surface_smooth_3
+  int modifier; // 0 anneal_3, 1 smooth_3, 2 surface_smooth_3, 3 snap_nodes_3
   phasemesh::Node_targets_3 targets;
   double delta;
   std::size_t iterations;
@@ -108,7 +109,8 @@ struct Mover_3_case {
 
 std::vector<Mover_3_case> mover_3_cases() {
   using T = phasemesh::Node_targets_3;
-  return {{"anneal", "modbase", 0.6, 0, T::all_nodes(), 1.0, 5},
+  return {{"snapnodes", "modbase", 1.0, 3, T::all_nodes(), 0, 1},
+          {"anneal", "modbase", 0.6, 0, T::all_nodes(), 1.0, 5},
           {"anneal_2", "modgroups2", 0.7, 0, T::node_group("#5959f3"), 1.0, 50},
           {"anneal_3", "modgroups_bg", 0.7, 0, T::element_group("#a1fc93"), 0.25, 20},
           {"anneal_4", "modgroups", 0.8, 0, T::heterogeneous_elements(0.95), 1.0, 10},
@@ -123,6 +125,16 @@ phasemesh::Node_move_report run_mover_3(const Mover_3_case& c, Skeleton_3<K>& s,
                                         unsigned seed, bool float_positions) {
   namespace np = phasemesh::parameters;
   const auto control = phasemesh::Iteration_control::fixed(c.iterations);
+  if (c.modifier == 3) {
+    const auto r = phasemesh::snap_nodes_3(s, runs, np::node_targets(c.targets).alpha(c.alpha).random_seed(seed)
+                                                      .float_positions(float_positions));
+    phasemesh::Node_move_report report;
+    report.iterations = 1;
+    report.accepted = r.applied;
+    report.energy_before = r.energy_before;
+    report.energy_after = r.energy_after;
+    return report;
+  }
   switch (c.modifier) {
   case 0:
     return phasemesh::anneal_3(s, runs, np::node_targets(c.targets).alpha(c.alpha).delta(c.delta).iteration_control(control)
@@ -867,9 +879,9 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine and the node movers
     for (int step = 0; step < (exact ? 2 : 3); ++step) {
       INFO("step " << step);
       namespace np = phasemesh::parameters;
-      // One step in three moves nodes (Anneal, Smooth or Surface Smooth).
+      // One step in three moves nodes (Anneal, Smooth, Surface Smooth or Snap Nodes).
       if (uniform(0, 2) == 0) {
-        const int mover = uniform(0, 2);
+        const int mover = uniform(0, 3);
         const unsigned seed = unsigned(uniform(0, 1000));
         const double alpha = uniform(0, 10) / 10.0, temperature = uniform(0, 1) ? 0.0 : 0.01;
         const auto control = phasemesh::Iteration_control::fixed(std::size_t(uniform(1, 2)));
@@ -886,6 +898,8 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine and the node movers
                                              .iteration_control(control).random_seed(seed));
           else if (mover == 1)
             phasemesh::smooth_3(x, runs, np::alpha(alpha).temperature(temperature).iteration_control(control).random_seed(seed));
+          else if (mover == 3)
+            phasemesh::snap_nodes_3(x, runs, np::alpha(alpha).random_seed(seed));
           else
             phasemesh::surface_smooth_3(x, runs, np::alpha(alpha).temperature(temperature).gamma(0.5)
                                                      .iteration_control(control).random_seed(seed));
@@ -933,13 +947,15 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine and the node movers
   }
 }
 
-TEMPLATE_TEST_CASE("CHK3D-4: Anneal, Smooth and Surface Smooth repeat OOF3D's runs node for node", "[mover3][oof3d][chk3d4]",
+TEMPLATE_TEST_CASE("CHK3D-4: Snap Nodes, Anneal, Smooth and Surface Smooth repeat OOF3D's runs node for node",
+                   "[mover3][oof3d][chk3d4]",
                    PHASEMESH_TEST_KERNELS) {
   using K = TestType;
   constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
   // With OOF3D's seed (17) and positions rounded to floats as OOF3D's VTK
-  // points hold them, every node of the eight random references comes out
-  // where OOF3D put it. Under Epeck (slow category volumes) the cheapest.
+  // points hold them, every node of the random references comes out
+  // where OOF3D put it (nine: Snap Nodes and eight movers). Under Epeck (slow
+  // category volumes) the cheapest.
   for (const Mover_3_case& c : mover_3_cases()) {
     if (exact && std::string(c.result) != "surfacesmooth2") continue;
     INFO(c.result);
@@ -978,9 +994,10 @@ TEST_CASE("CHK3D-4: the 3D movers against OOF3D's realisation, over seeds", "[mo
   using K = phasemesh_test::Epick;
   // The median over seeds 1-4 (1-16 with PHASEMESH_LONG_TESTS) of the mean
   // effective energy, against OOF3D's one realisation (seed 17). At 16 seeds
-  // (doc/method_3.md section 8) every median is within 1 % of OOF3D's but
-  // Surface Smooth at alpha 1 (2.5 % above; OOF3D's realisation is our seed
-  // 17 exactly, below 15 of the 16 seeds): held to 3 % there.
+  // (doc/method_3.md sections 8 and 10) every median is within 1 % of
+  // OOF3D's or below it (Snap Nodes: 7 % below) but Surface Smooth at alpha 1
+  // (2.5 % above; OOF3D's realisation is our seed 17 exactly, below 15 of the
+  // 16 seeds): held to 3 % there.
   const unsigned seeds = std::getenv("PHASEMESH_LONG_TESTS") ? 16 : 4;
   for (const Mover_3_case& c : mover_3_cases()) {
     INFO(c.result);
@@ -1213,4 +1230,47 @@ TEMPLATE_TEST_CASE("3D Fix Illegal: illegal tetrahedra made legal again, pinned 
   const auto none = phasemesh::fix_illegal_3(legal);
   CHECK(none.illegal_before == 0);
   CHECK(none.passes == 0);
+}
+
+TEMPLATE_TEST_CASE("3D Snap Nodes: targets, pins, fixed coordinates, refusals and the strong guarantee", "[snap3][mover3][errors]",
+                   phasemesh_test::Epick, phasemesh_test::Cartesian) {
+  using K = TestType;
+  namespace np = phasemesh::parameters;
+  using T = phasemesh::Node_targets_3;
+  const Label_volume_3 volume = five_colour_volume();
+  const phasemesh::Voxel_runs_3 runs(volume);
+  Skeleton_3<K> base;
+  phasemesh::make_grid_skeleton_3(base, volume, 4, 4, 4);
+  for (std::uint32_t v = 0; v < base.number_of_nodes(); v += 5) base.set_pinned(v, true);
+  for (std::uint32_t e = 0; e < base.number_of_elements(); e += 3) base.groups().selected_elements.push_back(e);
+  for (const T& targets : {T::all_nodes(), T::heterogeneous_elements(0.8), T::selected_elements()}) {
+    Skeleton_3<K> s = base, again = base;
+    // At alpha 1, as OOF3D's test (at the default 0.3 no snap pays on a grid).
+    const auto report = phasemesh::snap_nodes_3(s, runs, np::node_targets(targets).alpha(1.0).random_seed(3));
+    phasemesh::snap_nodes_3(again, runs, np::node_targets(targets).alpha(1.0).random_seed(3));
+    CHECK(report.applied > 0);
+    CHECK(report.energy_after < report.energy_before);
+    REQUIRE(phasemesh::check_skeleton_3(s).problem == "");
+    std::size_t moved = 0;
+    for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) {
+      const auto &p = s.point(v), &q = base.point(v);
+      CHECK(again.point(v) == p);
+      moved += p != q;
+      if (base.pinned(v)) CHECK(p == q);
+      const auto m = base.mobility(v);
+      if (m & 1) CHECK(p.x() == q.x());
+      if (m & 2) CHECK(p.y() == q.y());
+      if (m & 4) CHECK(p.z() == q.z());
+    }
+    CHECK(moved > 0);
+    CHECK(moved <= report.nodes_snapped); // a node moves only when it is snapped
+  }
+  Skeleton_3<K> s = base;
+  CHECK_THROWS_AS(phasemesh::snap_nodes_3(s, runs, np::node_targets(T::node_group("x"))), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::snap_nodes_3(s, runs, np::alpha(2.0)), phasemesh::Invalid_parameter);
+  struct Throwing : phasemesh::Modifier_visitor {
+    void progress(const char*, std::size_t, std::size_t) { throw std::runtime_error("stop"); }
+  };
+  CHECK_THROWS_AS(phasemesh::snap_nodes_3(s, runs, np::visitor(Throwing{})), std::runtime_error);
+  for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) CHECK(s.point(v) == base.point(v));
 }

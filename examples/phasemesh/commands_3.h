@@ -17,6 +17,7 @@
 #include <phasemesh/io/skeleton_3_json.h>
 #include <phasemesh/refine_3.h>
 #include <phasemesh/smooth_3.h>
+#include <phasemesh/snap_nodes_3.h>
 
 #include <chrono>
 #include <fstream>
@@ -305,9 +306,9 @@ inline phasemesh::Node_targets_3 node_targets_of(const std::string& text) {
                                      "or element-group:NAME");
 }
 
-/// anneal3d, smooth3d and surface-smooth3d: OOF3D's node movers.
+/// anneal3d, smooth3d, surface-smooth3d and snap-nodes3d: OOF3D's node movers.
 struct Move3d_command {
-  enum class Mover { anneal, smooth, surface_smooth };
+  enum class Mover { anneal, smooth, surface_smooth, snap_nodes };
   Volume_options volume;
   Outputs outputs{{"json", "vtu", "msh", "inp"}};
   std::string skeleton, targets = "all";
@@ -327,21 +328,29 @@ struct Move3d_command {
     } else if (mover == Mover::smooth) {
       c = app.add_subcommand("smooth3d", "move each node of a 3D skeleton to the mean of its neighbours when the "
                                          "energy does not rise, as OOF3D's Smooth");
-    } else {
+    } else if (mover == Mover::surface_smooth) {
       c = app.add_subcommand("surface-smooth3d", "move the nodes on the phase boundaries of a 3D skeleton towards "
                                                  "their neighbours on them, as OOF3D's Surface Smooth");
       c->add_option("--gamma", gamma, "how far towards the neighbours' mean, in (0, 1] (default 0.1)");
+    } else {
+      c = app.add_subcommand("snap-nodes3d", "move nodes of a 3D skeleton onto the transition points of their "
+                                             "elements' edges, as OOF3D's Snap Nodes");
     }
     volume.add_to(*c, false);
     c->add_option("--skeleton", skeleton, "the 3D skeleton (.json)")->required();
-    if (mover != Mover::surface_smooth)
+    if (mover == Mover::snap_nodes)
+      c->add_option("--targets", targets,
+                    "the elements to snap: all (default), selected-elements or heterogeneous:T (H < T)");
+    else if (mover != Mover::surface_smooth)
       c->add_option("--targets", targets,
                     "all (default), selected-nodes, node-group:NAME, selected-elements, heterogeneous:T, "
                     "element-group:NAME (the nodes of those elements; selections and groups from the skeleton file)");
     c->add_option("--alpha", alpha, "weight of homogeneity against shape in the energy (default 0.3)");
-    c->add_option("--temperature", temperature, "keep a move that raises the energy by dE with probability "
-                                                "exp(-dE/T) (default 0)");
-    c->add_option("--iterations", iterations, "number of iterations (default 5)");
+    if (mover != Mover::snap_nodes) {
+      c->add_option("--temperature", temperature, "keep a move that raises the energy by dE with probability "
+                                                  "exp(-dE/T) (default 0)");
+      c->add_option("--iterations", iterations, "number of iterations (default 5)");
+    }
     c->add_option("--seed", seed, "seed of OOF3D's generator (default 17, OOF3D's)");
     c->add_flag("--float-positions", float_positions,
                 "round every moved node to single precision, as OOF3D stores positions (with seed 17 this repeats "
@@ -366,7 +375,10 @@ struct Move3d_command {
                             .float_positions(float_positions);
     if (mover == Mover::anneal) phasemesh::anneal_3(in.skeleton, runs, common.node_targets(t).delta(delta));
     else if (mover == Mover::smooth) phasemesh::smooth_3(in.skeleton, runs, common.node_targets(t));
-    else phasemesh::surface_smooth_3(in.skeleton, runs, common.gamma(gamma));
+    else if (mover == Mover::surface_smooth) phasemesh::surface_smooth_3(in.skeleton, runs, common.gamma(gamma));
+    else
+      phasemesh::snap_nodes_3(in.skeleton, runs,
+                              np::node_targets(t).alpha(alpha).random_seed(seed).float_positions(float_positions));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info); });
     std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;

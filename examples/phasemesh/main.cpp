@@ -715,10 +715,11 @@ int main(int argc, char** argv) {
   Refine3d_command refine3d, snap_refine3d;
   refine3d.add_to(app, false);
   snap_refine3d.add_to(app, true);
-  Move3d_command anneal3d, smooth3d, surface_smooth3d;
+  Move3d_command anneal3d, smooth3d, surface_smooth3d, snap_nodes3d;
   anneal3d.add_to(app, Move3d_command::Mover::anneal);
   smooth3d.add_to(app, Move3d_command::Mover::smooth);
   surface_smooth3d.add_to(app, Move3d_command::Mover::surface_smooth);
+  snap_nodes3d.add_to(app, Move3d_command::Mover::snap_nodes);
   Stats3d_command stats3d;
   stats3d.add_to(app);
   signals::install();

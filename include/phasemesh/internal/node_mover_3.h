@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace phasemesh {
@@ -250,14 +251,8 @@ public:
     const auto& around = around_.elements_of(n);
     std::size_t suspect_before = 0;
     for (std::uint32_t e : around) suspect_before += suspect(e);
-    if (float_positions_)
-      s_.move_node(n, Point(double(float(CGAL::to_double(trial.x()))), double(float(CGAL::to_double(trial.y()))),
-                            double(float(CGAL::to_double(trial.z())))));
-    else
-      s_.move_node(n, trial);
-    const Point& p = s_.point(n);
-    const auto& size = s_.size();
-    bool illegal = p.x() < 0 || p.y() < 0 || p.z() < 0 || p.x() > size[0] || p.y() > size[1] || p.z() > size[2];
+    place(n, trial);
+    bool illegal = outside_box(s_.point(n));
     for (std::size_t i = 0; i < around.size() && !illegal; ++i) illegal = illegal_element(around[i]);
     if (illegal) {
       s_.move_node(n, old); // its fixed coordinates never changed
@@ -289,6 +284,78 @@ public:
     return Outcome::accepted;
   }
 
+  /// A change moving several nodes at once (Snap Nodes' moves).
+  using Moves = std::vector<std::pair<Node, Point>>;
+  struct Trial {
+    bool legal = false;         ///< no element made illegal, no position outside the box
+    bool more_suspect = false;  ///< more suspect elements after than before
+    double delta = 0;           ///< the change of the mean effective energy of the elements around
+  };
+
+  /// Measures `moves` (positions rounded to floats with float_positions; the
+  /// nodes' fixed coordinates kept) and puts the nodes back. The mean is
+  /// OOF3D's: over each moved node's elements in turn, so an element around
+  /// two moved nodes counts twice.
+  Trial evaluate(const Moves& moves) {
+    Trial trial;
+    // OOF3D's list: each moved node's elements in turn, an element around two
+    // moved nodes twice (so it weighs twice in deltaE and the suspect counts).
+    std::vector<std::uint32_t> around;
+    for (const auto& move : moves) {
+      const auto& e = around_.elements_of(move.first);
+      around.insert(around.end(), e.begin(), e.end());
+    }
+    std::size_t suspect_before = 0;
+    double before = 0;
+    for (std::uint32_t e : around) {
+      suspect_before += suspect(e);
+      before += energy(e);
+    }
+    std::vector<Point> old;
+    for (const auto& [n, p] : moves) {
+      old.push_back(s_.point(n));
+      place(n, p);
+    }
+    bool illegal = false;
+    for (const auto& move : moves) illegal = illegal || outside_box(s_.point(move.first));
+    for (std::size_t i = 0; i < around.size() && !illegal; ++i) illegal = illegal_element(around[i]);
+    if (!illegal) {
+      trial.legal = true;
+      std::size_t suspect_after = 0;
+      double after = 0;
+      std::vector<std::uint32_t> seen;
+      std::vector<double> energies;
+      for (std::uint32_t e : around) {
+        suspect_after += suspect(e);
+        const auto known = std::find(seen.begin(), seen.end(), e);
+        if (known != seen.end()) {
+          after += energies[std::size_t(known - seen.begin())];
+          continue;
+        }
+        Element_homogeneity_3 h;
+        double shape;
+        measure(e, h, shape);
+        seen.push_back(e);
+        energies.push_back(effective_energy_3(alpha_, h.homogeneity, shape));
+        after += energies.back();
+      }
+      trial.more_suspect = suspect_after > suspect_before;
+      const double count = double(around.size());
+      trial.delta = after / count - before / count;
+    }
+    for (std::size_t i = moves.size(); i-- > 0;) s_.move_node(moves[i].first, old[i]);
+    return trial;
+  }
+
+  /// Makes `moves` (as evaluate() places them) and measures the elements around.
+  void commit(const Moves& moves) {
+    for (const auto& [n, p] : moves) place(n, p);
+    for (std::uint32_t e : elements_around(moves)) measure(e, h_[e], shape_[e]);
+  }
+
+  /// The element's homogeneity (as measured last).
+  const Element_homogeneity_3& homogeneity(std::uint32_t e) const { return h_[e]; }
+
   /// Writes every element's homogeneity, category and shape energy.
   void store() {
     for (std::uint32_t e = 0; e < h_.size(); ++e) {
@@ -307,6 +374,27 @@ public:
   const Skeleton_3<K>& skeleton() const { return s_; }
 
 private:
+  void place(Node n, const Point& p) {
+    if (float_positions_)
+      s_.move_node(n, Point(double(float(CGAL::to_double(p.x()))), double(float(CGAL::to_double(p.y()))),
+                            double(float(CGAL::to_double(p.z())))));
+    else
+      s_.move_node(n, p);
+  }
+  bool outside_box(const Point& p) const {
+    const auto& size = s_.size();
+    return p.x() < 0 || p.y() < 0 || p.z() < 0 || p.x() > size[0] || p.y() > size[1] || p.z() > size[2];
+  }
+  std::vector<std::uint32_t> elements_around(const Moves& moves) const {
+    std::vector<std::uint32_t> out;
+    for (const auto& move : moves) {
+      const auto& e = around_.elements_of(move.first);
+      out.insert(out.end(), e.begin(), e.end());
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
   bool mixed(const std::vector<std::uint32_t>& elements) const {
     int first = -1;
     for (std::uint32_t e : elements) {
