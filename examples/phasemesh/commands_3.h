@@ -114,6 +114,14 @@ struct Skeleton_3_input {
   phasemesh::Skeleton_3_file_info info;
   std::optional<phasemesh::Label_volume_3> volume;
 
+  /// read(), after checking that no output overwrites an input.
+  static Skeleton_3_input read_for(const std::string& path, const Volume_options& options, const Outputs& outputs) {
+    std::vector<std::string> inputs = options.paths;
+    inputs.push_back(path);
+    outputs.check(inputs);
+    return read(path, options);
+  }
+
   static Skeleton_3_input read(const std::string& path, const Volume_options& options) {
     Skeleton_3_input in;
     in.skeleton = phasemesh::read_skeleton_3_json<Kernel>(path, &in.info);
@@ -273,10 +281,7 @@ struct Refine3d_command {
   void run() {
     const auto t = targets_of(targets);
     const auto k = criterion_of(criterion);
-    std::vector<std::string> inputs = volume.paths;
-    inputs.push_back(skeleton);
-    outputs.check(inputs);
-    Skeleton_3_input in = Skeleton_3_input::read(skeleton, volume);
+    Skeleton_3_input in = Skeleton_3_input::read_for(skeleton, volume, outputs);
     const auto start = std::chrono::steady_clock::now();
     const phasemesh::Voxel_runs_3 runs(*in.volume);
     namespace np = phasemesh::parameters;
@@ -361,10 +366,7 @@ struct Move3d_command {
 
   void run() {
     const auto t = node_targets_of(targets);
-    std::vector<std::string> inputs = volume.paths;
-    inputs.push_back(skeleton);
-    outputs.check(inputs);
-    Skeleton_3_input in = Skeleton_3_input::read(skeleton, volume);
+    Skeleton_3_input in = Skeleton_3_input::read_for(skeleton, volume, outputs);
     const auto start = std::chrono::steady_clock::now();
     const phasemesh::Voxel_runs_3 runs(*in.volume);
     namespace np = phasemesh::parameters;
