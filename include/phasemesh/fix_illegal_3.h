@@ -63,10 +63,7 @@ Fix_illegal_3_report fix_illegal_3(Skeleton_3<K>& skeleton, const NamedParameter
   Skeleton_3<K> work(skeleton);
   const internal::Node_neighbourhood_3<K> around(work);
   internal::Oof_random random(seed);
-  auto illegal = [&](std::uint32_t e) {
-    const auto& t = work.element(e);
-    return is_illegal_tetrahedron(work.point(t[0]), work.point(t[1]), work.point(t[2]), work.point(t[3]));
-  };
+  auto illegal = [&](std::uint32_t e) { return internal::is_illegal_element_3(work, e); };
   Fix_illegal_3_report report;
   std::vector<std::uint32_t> list;
   std::vector<char> on_list(work.number_of_elements(), 0);

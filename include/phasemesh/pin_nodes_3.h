@@ -124,25 +124,11 @@ void pin_selected_elements_3(Skeleton_3<K>& skeleton, Pin_coverage_3 coverage = 
 template <class K>
 std::size_t pin_internal_boundary_nodes_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& runs) {
   internal::check_volume_of_skeleton(skeleton, runs, "pin_internal_boundary_nodes_3");
-  std::vector<int> category(skeleton.number_of_elements());
-  for (std::uint32_t e = 0; e < skeleton.number_of_elements(); ++e) {
+  const std::vector<std::uint32_t> nodes = internal::internal_boundary_nodes_3(skeleton, [&](std::uint32_t e) {
     const auto& t = skeleton.element(e);
-    category[e] = homogeneity_3(runs, skeleton.point(t[0]), skeleton.point(t[1]), skeleton.point(t[2]),
-                                skeleton.point(t[3]))
-                      .category;
-  }
-  std::vector<int> first(skeleton.number_of_nodes(), -1);
-  std::vector<char> mixed(skeleton.number_of_nodes(), 0);
-  for (std::uint32_t e = 0; e < skeleton.number_of_elements(); ++e) {
-    if (category[e] < 0) continue;
-    for (std::uint32_t n : skeleton.element(e)) {
-      if (first[n] < 0) first[n] = category[e];
-      else if (first[n] != category[e]) mixed[n] = 1;
-    }
-  }
-  std::vector<std::uint32_t> nodes;
-  for (std::uint32_t n = 0; n < skeleton.number_of_nodes(); ++n)
-    if (mixed[n]) nodes.push_back(n);
+    return homogeneity_3(runs, skeleton.point(t[0]), skeleton.point(t[1]), skeleton.point(t[2]), skeleton.point(t[3]))
+        .category;
+  });
   pin_nodes_3(skeleton, nodes);
   return nodes.size();
 }

@@ -160,11 +160,6 @@ struct Snap_refine_3_reads : Reads<internal_np::refinement_targets_t, internal_n
                                    internal_np::alpha_t, CGAL::internal_np::random_seed_t, CGAL::internal_np::visitor_t,
                                    internal_np::min_distance_t> {};
 
-inline std::uint64_t segment_key(std::uint32_t a, std::uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(a) << 32) | b;
-}
-
 inline std::array<std::uint32_t, 3> sorted_face(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
   std::array<std::uint32_t, 3> f = {a, b, c};
   std::sort(f.begin(), f.end());

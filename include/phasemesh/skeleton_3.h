@@ -65,6 +65,14 @@ namespace phasemesh {
 /// Which of a node's coordinates are fixed: bit 0 x, bit 1 y, bit 2 z.
 using Mobility_3 = std::uint8_t;
 
+namespace internal {
+/// One key for the segment between nodes a and b, whichever comes first.
+inline std::uint64_t segment_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(a) << 32) | b;
+}
+} // namespace internal
+
 /// The selections, groups and named boundaries of a 3D skeleton, as OOF3D
 /// keeps them: elements and nodes by index, segments by their two nodes,
 /// faces by their three nodes (boundaries: oriented).

@@ -119,8 +119,9 @@ Snap_nodes_3_report snap_nodes_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& ru
     std::array<std::optional<Point>, 6> tp;
     unsigned signature = 0;
     for (int k = 0; k < 6; ++k) {
-      std::uint32_t a = t[std::size_t(internal::tetrahedron_edges[k][0])], b = t[std::size_t(internal::tetrahedron_edges[k][1])];
-      const std::uint64_t key = a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
+      const std::uint32_t a = t[std::size_t(internal::tetrahedron_edges[k][0])],
+                          b = t[std::size_t(internal::tetrahedron_edges[k][1])];
+      const std::uint64_t key = internal::segment_key(a, b);
       auto found = transition.find(key);
       if (found == transition.end())
         found = transition.emplace(key, segment_transition_point_3(runs, work.point(a), work.point(b))).first;

@@ -1,7 +1,8 @@
 // phasemesh/internal/node_mover_3.h -- the engine of the 3D node movers
-// (anneal_3, smooth_3, surface_smooth_3): OOF3D's FiddleNodes, one trial
-// position per target node per iteration, kept or refused by the average
-// energy criterion (doc/method_3.md section 8). Not documented API.
+// (anneal_3, smooth_3, surface_smooth_3 and snap_nodes_3; fix_illegal_3
+// takes its Node_neighbourhood_3): OOF3D's FiddleNodes, one trial position
+// per target node per iteration, kept or refused by the average energy
+// criterion (doc/method_3.md sections 8 and 10). Not documented API.
 //
 // Node_mover_3 keeps every element's homogeneity and shape energy, and the
 // elements around every node, so a trial measures only the elements of the
@@ -11,7 +12,8 @@
 // - is illegal if an element around the node becomes illegal (energy_3.h);
 // - has deltaE = the mean effective energy of those elements after, less the
 //   mean before (OOF3D's DeputyProvisionalChanges::deltaE: every element
-//   weighs one);
+//   weighs one, and in a Snap Nodes move of several nodes an element around
+//   two of them counts twice);
 // - is kept if it is legal, makes no more suspect elements than there were,
 //   and deltaE <= 0; otherwise, if the temperature T > 0 and it is legal,
 //   with probability exp(-deltaE / T) > a uniform deviate (OOF3D's order of
@@ -80,6 +82,33 @@ private:
   bool saved_ = false;
   double kept_ = 0;
 };
+
+/// Whether element e of `skeleton` is illegal (energy_3.h).
+template <class K>
+bool is_illegal_element_3(const Skeleton_3<K>& skeleton, std::uint32_t e) {
+  const auto& t = skeleton.element(e);
+  return is_illegal_tetrahedron(skeleton.point(t[0]), skeleton.point(t[1]), skeleton.point(t[2]), skeleton.point(t[3]));
+}
+
+/// OOF3D's internal boundary nodes: the nodes whose elements have at least
+/// two known dominant categories (category(e) >= 0), in index order.
+template <class K, class Category>
+std::vector<std::uint32_t> internal_boundary_nodes_3(const Skeleton_3<K>& skeleton, Category category) {
+  std::vector<int> first(skeleton.number_of_nodes(), -1);
+  std::vector<char> mixed(skeleton.number_of_nodes(), 0);
+  for (std::uint32_t e = 0; e < skeleton.number_of_elements(); ++e) {
+    const int c = category(e);
+    if (c < 0) continue;
+    for (std::uint32_t n : skeleton.element(e)) {
+      if (first[n] < 0) first[n] = c;
+      else if (first[n] != c) mixed[n] = 1;
+    }
+  }
+  std::vector<std::uint32_t> nodes;
+  for (std::uint32_t n = 0; n < skeleton.number_of_nodes(); ++n)
+    if (mixed[n]) nodes.push_back(n);
+  return nodes;
+}
 
 /// Throws Invalid_parameter unless `runs` is a volume of the skeleton's box.
 template <class K>
@@ -212,9 +241,8 @@ public:
   /// OOF3D's internal boundary nodes: nodes whose elements have at least
   /// two known dominant categories (movable ones only), in index order.
   std::vector<Node> internal_boundary_nodes() const {
-    std::vector<Node> nodes;
-    for (Node n = 0; n < s_.number_of_nodes(); ++n)
-      if (movable(n) && mixed(around_.elements_of(n))) nodes.push_back(n);
+    std::vector<Node> nodes = internal_boundary_nodes_3(s_, [&](std::uint32_t e) { return h_[e].category; });
+    nodes.erase(std::remove_if(nodes.begin(), nodes.end(), [&](Node n) { return !movable(n); }), nodes.end());
     return nodes;
   }
 
@@ -243,48 +271,8 @@ public:
     return around_.constrained_average(n, neighbours);
   }
 
-  /// Tries moving n to `trial` (its fixed coordinates kept) and keeps the
-  /// move or not (see the file comment); `delta` gets deltaE.
-  Outcome attempt(Node n, const Point& trial, double temperature, Oof_deviates& random, double& delta) {
-    delta = 0;
-    const Point old = s_.point(n);
-    const auto& around = around_.elements_of(n);
-    std::size_t suspect_before = 0;
-    for (std::uint32_t e : around) suspect_before += suspect(e);
-    place(n, trial);
-    bool illegal = outside_box(s_.point(n));
-    for (std::size_t i = 0; i < around.size() && !illegal; ++i) illegal = illegal_element(around[i]);
-    if (illegal) {
-      s_.move_node(n, old); // its fixed coordinates never changed
-      return Outcome::illegal;
-    }
-    std::size_t suspect_after = 0;
-    double before = 0, after = 0;
-    trial_h_.resize(around.size());
-    trial_shape_.resize(around.size());
-    for (std::size_t i = 0; i < around.size(); ++i) {
-      const std::uint32_t e = around[i];
-      suspect_after += suspect(e);
-      before += energy(e);
-      measure(e, trial_h_[i], trial_shape_[i]);
-      after += effective_energy_3(alpha_, trial_h_[i].homogeneity, trial_shape_[i]);
-    }
-    const double count = double(around.size());
-    delta = after / count - before / count;
-    bool keep = suspect_after <= suspect_before && delta <= 0.0;
-    if (!keep && temperature > 0.0) keep = std::exp(-delta / temperature) > random.uniform();
-    if (!keep) {
-      s_.move_node(n, old); // its fixed coordinates never changed
-      return Outcome::refused;
-    }
-    for (std::size_t i = 0; i < around.size(); ++i) {
-      h_[around[i]] = trial_h_[i];
-      shape_[around[i]] = trial_shape_[i];
-    }
-    return Outcome::accepted;
-  }
-
-  /// A change moving several nodes at once (Snap Nodes' moves).
+  /// A change moving several nodes at once (one for the movers, up to four
+  /// for Snap Nodes).
   using Moves = std::vector<std::pair<Node, Point>>;
   struct Trial {
     bool legal = false;         ///< no element made illegal, no position outside the box
@@ -292,10 +280,24 @@ public:
     double delta = 0;           ///< the change of the mean effective energy of the elements around
   };
 
+  /// Tries moving n to `trial` (its fixed coordinates kept) and keeps the
+  /// move or not (see the file comment); `delta` gets deltaE.
+  Outcome attempt(Node n, const Point& trial, double temperature, Oof_deviates& random, double& delta) {
+    const Moves moves{{n, trial}};
+    const Trial t = evaluate(moves);
+    delta = t.delta;
+    if (!t.legal) return Outcome::illegal;
+    bool keep = !t.more_suspect && delta <= 0.0;
+    if (!keep && temperature > 0.0) keep = std::exp(-delta / temperature) > random.uniform();
+    if (!keep) return Outcome::refused;
+    commit(moves);
+    return Outcome::accepted;
+  }
+
   /// Measures `moves` (positions rounded to floats with float_positions; the
   /// nodes' fixed coordinates kept) and puts the nodes back. The mean is
   /// OOF3D's: over each moved node's elements in turn, so an element around
-  /// two moved nodes counts twice.
+  /// two moved nodes counts twice. The measures are kept for commit().
   Trial evaluate(const Moves& moves) {
     Trial trial;
     // OOF3D's list: each moved node's elements in turn, an element around two
@@ -316,41 +318,50 @@ public:
       old.push_back(s_.point(n));
       place(n, p);
     }
+    measured_moves_.clear();
+    trial_elements_.clear();
+    trial_h_.clear();
+    trial_shape_.clear();
     bool illegal = false;
     for (const auto& move : moves) illegal = illegal || outside_box(s_.point(move.first));
-    for (std::size_t i = 0; i < around.size() && !illegal; ++i) illegal = illegal_element(around[i]);
+    for (std::size_t i = 0; i < around.size() && !illegal; ++i) illegal = is_illegal_element_3(s_, around[i]);
     if (!illegal) {
       trial.legal = true;
       std::size_t suspect_after = 0;
       double after = 0;
-      std::vector<std::uint32_t> seen;
-      std::vector<double> energies;
       for (std::uint32_t e : around) {
         suspect_after += suspect(e);
-        const auto known = std::find(seen.begin(), seen.end(), e);
-        if (known != seen.end()) {
-          after += energies[std::size_t(known - seen.begin())];
-          continue;
+        std::size_t i = std::size_t(std::find(trial_elements_.begin(), trial_elements_.end(), e) - trial_elements_.begin());
+        if (i == trial_elements_.size()) {
+          trial_elements_.push_back(e);
+          trial_h_.emplace_back();
+          trial_shape_.emplace_back();
+          measure(e, trial_h_.back(), trial_shape_.back());
         }
-        Element_homogeneity_3 h;
-        double shape;
-        measure(e, h, shape);
-        seen.push_back(e);
-        energies.push_back(effective_energy_3(alpha_, h.homogeneity, shape));
-        after += energies.back();
+        after += effective_energy_3(alpha_, trial_h_[i].homogeneity, trial_shape_[i]);
       }
       trial.more_suspect = suspect_after > suspect_before;
       const double count = double(around.size());
       trial.delta = after / count - before / count;
+      measured_moves_ = moves;
     }
     for (std::size_t i = moves.size(); i-- > 0;) s_.move_node(moves[i].first, old[i]);
     return trial;
   }
 
-  /// Makes `moves` (as evaluate() places them) and measures the elements around.
+  /// Makes `moves` (as evaluate() places them) and takes the measures of the
+  /// elements around: evaluate()'s, if it measured these moves last.
   void commit(const Moves& moves) {
     for (const auto& [n, p] : moves) place(n, p);
-    for (std::uint32_t e : elements_around(moves)) measure(e, h_[e], shape_[e]);
+    if (moves == measured_moves_) {
+      for (std::size_t i = 0; i < trial_elements_.size(); ++i) {
+        h_[trial_elements_[i]] = trial_h_[i];
+        shape_[trial_elements_[i]] = trial_shape_[i];
+      }
+    } else {
+      for (std::uint32_t e : elements_around(moves)) measure(e, h_[e], shape_[e]);
+    }
+    measured_moves_.clear();
   }
 
   /// The element's homogeneity (as measured last).
@@ -405,10 +416,6 @@ private:
     }
     return false;
   }
-  bool illegal_element(std::uint32_t e) const {
-    const auto& t = s_.element(e);
-    return is_illegal_tetrahedron(s_.point(t[0]), s_.point(t[1]), s_.point(t[2]), s_.point(t[3]));
-  }
   bool suspect(std::uint32_t e) const {
     const auto& t = s_.element(e);
     return is_suspect_tetrahedron(s_.point(t[0]), s_.point(t[1]), s_.point(t[2]), s_.point(t[3]));
@@ -427,6 +434,9 @@ private:
   Node_neighbourhood_3<K> around_;
   std::vector<Element_homogeneity_3> h_;
   std::vector<double> shape_;
+  // evaluate()'s last legal moves and the measures of the elements around.
+  Moves measured_moves_;
+  std::vector<std::uint32_t> trial_elements_;
   std::vector<Element_homogeneity_3> trial_h_;
   std::vector<double> trial_shape_;
 };
