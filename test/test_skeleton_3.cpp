@@ -15,6 +15,7 @@
 #include <phasemesh/is_valid_skeleton_3.h>
 #include <phasemesh/modifier_visitor.h>
 #include <phasemesh/pin_nodes_3.h>
+#include <phasemesh/rationalize_3.h>
 #include <phasemesh/refine_3.h>
 #include <phasemesh/smooth_3.h>
 #include <phasemesh/snap_nodes_3.h>
@@ -831,7 +832,7 @@ TEMPLATE_TEST_CASE("CHK3D-3: Snap Refine on OOF3D's bluegreen and 5color skeleto
   }
 }
 
-TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine and the node movers keep every invariant on random volumes",
+TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine, the node movers and Rationalize keep every invariant on random volumes",
                    "[refine3][mover3][random3]", PHASEMESH_TEST_KERNELS) {
   using K = TestType;
   using T = phasemesh::Refinement_targets_3;
@@ -954,6 +955,25 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine and the node movers
       CHECK(again.elements() == s.elements());
       conserved();
     }
+    {
+      // Last, Rationalize (after the steps, so the sequences above stay as
+      // they were): specified or automatic, at a random seed and alpha.
+      namespace np = phasemesh::parameters;
+      phasemesh::Rationalizers_3 r;
+      r.automatic = uniform(0, 1) == 1;
+      r.acute_angle_deg = uniform(10, 40);
+      r.obtuse_angle_deg = uniform(120, 170);
+      const unsigned seed = unsigned(uniform(0, 1000));
+      const double alpha = uniform(0, 10) / 10.0;
+      Skeleton_3<K> again = s;
+      const auto report = phasemesh::rationalize_3(s, runs, np::rationalizers(r).alpha(alpha).random_seed(seed));
+      phasemesh::rationalize_3(again, runs, np::rationalizers(r).alpha(alpha).random_seed(seed));
+      INFO("rationalize: " << report.accepted << " changes");
+      REQUIRE(phasemesh::check_skeleton_3(s, np::illegal_elements_allowed(true)).problem == "");
+      CHECK(again.elements() == s.elements());
+      CHECK(s.number_of_elements() == report.elements_after);
+      conserved();
+    }
   }
 }
 
@@ -1028,6 +1048,173 @@ TEST_CASE("CHK3D-4: the 3D movers against OOF3D's realisation, over seeds", "[mo
     CHECK(median <= oof3d * (std::string(c.result) == "surfacesmooth1" ? 1.03 : 1.01));
     CHECK(energies.front() < mean_energy_3(start, runs, c.alpha));
   }
+}
+
+/// OOF3D's Rationalize references (CHK3D-4): bad.skel rationalized with
+/// RemoveBadTetrahedra(15, 150) ("rationalize") and with the Automatic method
+/// ("rationalize2"), both at AverageEnergy(alpha 0.3).
+struct Rationalize_3_case {
+  const char* result;
+  bool automatic;
+};
+const Rationalize_3_case rationalize_3_cases[] = {{"rationalize", false}, {"rationalize2", true}};
+
+TEMPLATE_TEST_CASE("CHK3D-4: Rationalize repeats OOF3D's runs node for node and tetrahedron for tetrahedron",
+                   "[rationalize3][oof3d][chk3d4]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  namespace np = phasemesh::parameters;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  // With OOF3D's seed and positions kept as floats, both references come out
+  // exactly: the same nodes at the same positions in the same order, the same
+  // tetrahedra (as sets of nodes; OOF3D numbers the new ones in another
+  // order). Under Epeck (slow category volumes) the specified one only, and
+  // not under AddressSanitizer.
+  for (const Rationalize_3_case& c : rationalize_3_cases) {
+    if (exact && (sanitized_build || c.automatic)) continue;
+    INFO(c.result);
+    phasemesh::Skeleton_3_file_info info;
+    Skeleton_3<K> s = phasemesh::read_skeleton_3_json<K>(reference_3("bad.skel"), &info);
+    const Label_volume_3 volume = category_map_of(info, s);
+    const phasemesh::Voxel_runs_3 runs(volume);
+    const Skeleton_3<K> expected = phasemesh::read_skeleton_3_json<K>(reference_3(c.result));
+    const double before = mean_energy_3(s, runs, 0.3);
+    phasemesh::Rationalizers_3 r;
+    r.automatic = c.automatic;
+    const auto report = phasemesh::rationalize_3(s, runs, np::rationalizers(r).random_seed(17).float_positions(true));
+    REQUIRE(s.number_of_nodes() == expected.number_of_nodes());
+    REQUIRE(s.number_of_elements() == expected.number_of_elements());
+    std::size_t same = 0;
+    for (std::uint32_t n = 0; n < s.number_of_nodes(); ++n) same += s.point(n) == expected.point(n);
+    CHECK(same == s.number_of_nodes());
+    std::set<std::array<std::uint32_t, 4>> ours, theirs;
+    for (auto t : s.elements()) {
+      std::sort(t.begin(), t.end());
+      ours.insert(t);
+    }
+    for (auto t : expected.elements()) {
+      std::sort(t.begin(), t.end());
+      theirs.insert(t);
+    }
+    CHECK(ours == theirs);
+    CHECK(phasemesh::check_skeleton_3(s).problem == "");
+    CHECK(report.nodes_before == 485);
+    CHECK(report.elements_after == expected.number_of_elements());
+    CHECK(report.accepted > 0);
+    // The properties are the measures of the result.
+    for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+      const auto& t = s.element(e);
+      const auto h = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
+      CHECK(s.homogeneity(e) == h.homogeneity);
+      CHECK(s.category(e) == h.category);
+      CHECK(s.shape_energy(e) == phasemesh::Oof3d_shape_energy_3()(s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3])));
+    }
+    const double after = mean_energy_3(s, runs, 0.3);
+    CHECK(after < before);
+    CHECK(report.energy_after / double(s.number_of_elements()) == Approx(after).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("CHK3D-4: Rationalize against OOF3D's realisation, over seeds", "[rationalize3][oof3d][chk3d4]") {
+  using K = phasemesh_test::Epick;
+  namespace np = phasemesh::parameters;
+  // The median over seeds 1-4 (1-16 with PHASEMESH_LONG_TESTS) of the mean
+  // effective energy at alpha 0.3 against OOF3D's realisation; at 16 seeds
+  // (doc/method_3.md section 11) 1.0022 (specified) and 0.9946 (automatic).
+  const unsigned seeds = std::getenv("PHASEMESH_LONG_TESTS") ? 16 : 4;
+  for (const Rationalize_3_case& c : rationalize_3_cases) {
+    INFO(c.result);
+    phasemesh::Skeleton_3_file_info info;
+    const Skeleton_3<K> start = phasemesh::read_skeleton_3_json<K>(reference_3("bad.skel"), &info);
+    const Label_volume_3 volume = category_map_of(info, start);
+    const phasemesh::Voxel_runs_3 runs(volume);
+    const double oof3d = mean_energy_3(phasemesh::read_skeleton_3_json<K>(reference_3(c.result)), runs, 0.3);
+    std::vector<double> energies;
+    for (unsigned seed = 1; seed <= seeds; ++seed) {
+      Skeleton_3<K> s = start;
+      phasemesh::Rationalizers_3 r;
+      r.automatic = c.automatic;
+      phasemesh::rationalize_3(s, runs, np::rationalizers(r).random_seed(seed));
+      REQUIRE(phasemesh::check_skeleton_3(s).problem == ""); // no illegal element either
+      energies.push_back(mean_energy_3(s, runs, 0.3));
+    }
+    std::sort(energies.begin(), energies.end());
+    const double median = (energies[(seeds - 1) / 2] + energies[seeds / 2]) / 2;
+    CHECK(median <= oof3d * 1.01);
+  }
+}
+
+TEST_CASE("3D Rationalize: targets, groups, pins, refusals and the strong guarantee", "[rationalize3][errors]") {
+  using K = phasemesh_test::Epick;
+  namespace np = phasemesh::parameters;
+  phasemesh::Skeleton_3_file_info info;
+  const Skeleton_3<K> bad = phasemesh::read_skeleton_3_json<K>(reference_3("bad.skel"), &info);
+  const Label_volume_3 volume = category_map_of(info, bad);
+  const phasemesh::Voxel_runs_3 runs(volume);
+  // No target, no change.
+  {
+    Skeleton_3<K> s = bad;
+    const auto report = phasemesh::rationalize_3(s, runs, np::element_targets(phasemesh::Element_targets::selected_elements({})));
+    CHECK(report.accepted == 0);
+    CHECK(s.elements() == bad.elements());
+  }
+  // Groups follow the elements; pinned nodes neither move nor merge away.
+  {
+    Skeleton_3<K> s = bad;
+    std::vector<std::uint32_t> all(s.number_of_elements()), half;
+    for (std::uint32_t e = 0; e < all.size(); ++e) {
+      all[e] = e;
+      if (e % 2 == 0) half.push_back(e);
+    }
+    s.groups().element_groups["all"] = all;
+    s.groups().element_groups["half"] = half;
+    std::vector<std::uint32_t> nodes(s.number_of_nodes());
+    for (std::uint32_t n = 0; n < nodes.size(); ++n) nodes[n] = n;
+    s.groups().node_groups["nodes"] = nodes;
+    std::vector<typename K::Point_3> pinned;
+    for (std::uint32_t n = 0; n < s.number_of_nodes(); n += 3) {
+      s.set_pinned(n, true);
+      pinned.push_back(s.point(n));
+    }
+    const auto report = phasemesh::rationalize_3(s, runs, np::rationalizers(phasemesh::Rationalizers_3{15, 150, true}));
+    CHECK(report.accepted > 0);
+    REQUIRE(phasemesh::check_skeleton_3(s).problem == "");
+    CHECK(s.groups().element_groups["all"].size() == s.number_of_elements());
+    CHECK(!s.groups().element_groups["half"].empty());
+    CHECK(s.groups().element_groups["half"].size() < s.number_of_elements());
+    CHECK(s.groups().node_groups["nodes"].size() <= s.number_of_nodes());
+    // Every pinned node is still there, pinned and where it was.
+    std::size_t found = 0;
+    for (std::uint32_t n = 0; n < s.number_of_nodes(); ++n)
+      if (s.pinned(n)) found += std::find(pinned.begin(), pinned.end(), s.point(n)) != pinned.end();
+    CHECK(found == pinned.size());
+    CHECK(!s.groups().face_boundaries.empty());
+  }
+  // Refusals and the strong guarantee: the skeleton is left as it was.
+  Skeleton_3<K> s = bad;
+  CHECK_THROWS_AS(phasemesh::rationalize_3(s, runs, np::rationalizers(phasemesh::Rationalizers_3{50, 150, false})),
+                  phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::rationalize_3(s, runs, np::rationalizers(phasemesh::Rationalizers_3{15, 80, false})),
+                  phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::rationalize_3(s, runs, np::acceptance_criterion(phasemesh::Acceptance_criterion::limited_average_energy())),
+                  phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::rationalize_3(s, runs, np::alpha(1.5)), phasemesh::Invalid_parameter);
+  CHECK_THROWS_AS(phasemesh::rationalize_3(s, runs, np::element_targets(phasemesh::Element_targets::selected_elements({5000}))),
+                  phasemesh::Invalid_parameter);
+  Label_volume_3 other = volume;
+  other.set_physical_size(20, 20, 40);
+  const phasemesh::Voxel_runs_3 other_runs(other);
+  CHECK_THROWS_AS(phasemesh::rationalize_3(s, other_runs), phasemesh::Invalid_parameter);
+  struct Throwing : phasemesh::Modifier_visitor {
+    void finished(const char*) { throw std::runtime_error("stop"); }
+  };
+  CHECK_THROWS_AS(phasemesh::rationalize_3(s, runs, np::visitor(Throwing{})), std::runtime_error);
+  CHECK(s.elements() == bad.elements());
+  for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) CHECK(s.point(v) == bad.point(v));
+  // Unconditional accepts changes that raise the energy; it still keeps
+  // every invariant.
+  const auto report = phasemesh::rationalize_3(s, runs, np::acceptance_criterion(phasemesh::Acceptance_criterion::unconditional()));
+  CHECK(report.accepted > 0);
+  CHECK(phasemesh::check_skeleton_3(s).problem == "");
 }
 
 TEMPLATE_TEST_CASE("3D movers: fixed coordinates, pins, determinism, refusals and the strong guarantee",

@@ -47,6 +47,23 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+/// x rounded to the nearest float, ties to even (how VTK stores a point of
+/// type float). Computed with exact scalings by powers of two and floor, so
+/// it does not depend on the FPU's rounding mode (CGAL's filters change it)
+/// and cannot be folded away by the optimiser, as double(float(x)) was seen
+/// to be at -O2.
+inline double nearest_float(double x) {
+  if (!std::isfinite(x) || x == 0) return x;
+  int e = 0;
+  std::frexp(std::abs(x), &e); // |x| = m 2^e, m in [0.5, 1): a float's last bit is 2^(e - 24)
+  const int shift = e - 24 < -149 ? 149 : 24 - e; // below 2^-126, the subnormals' 2^-149
+  const double y = std::ldexp(std::abs(x), shift);  // exact
+  double r = std::floor(y);
+  const double f = y - r; // exact
+  if (f > 0.5 || (f == 0.5 && std::fmod(r, 2.0) != 0)) r += 1;
+  return std::copysign(std::ldexp(r, -shift), x);
+}
+
 template <class Point>
 std::array<Vec3, 4> tetrahedron_doubles(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
   auto v = [](const Point& p) { return Vec3{CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())}; };

@@ -387,8 +387,8 @@ public:
 private:
   void place(Node n, const Point& p) {
     if (float_positions_)
-      s_.move_node(n, Point(double(float(CGAL::to_double(p.x()))), double(float(CGAL::to_double(p.y()))),
-                            double(float(CGAL::to_double(p.z())))));
+      s_.move_node(n, Point(nearest_float(CGAL::to_double(p.x())), nearest_float(CGAL::to_double(p.y())),
+                            nearest_float(CGAL::to_double(p.z()))));
     else
       s_.move_node(n, p);
   }
