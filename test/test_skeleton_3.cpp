@@ -106,6 +106,13 @@ double mean_energy_3(const Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& runs
   return sum / double(s.number_of_elements());
 }
 
+/// The median of `values` (the mean of the middle two for an even count).
+double median_of(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return (values[(n - 1) / 2] + values[n / 2]) / 2;
+}
+
 /// OOF3D's random modifier references (CHK3D-4): the start, the modifier and
 /// its parameters (without the seed), and the alpha the energy is taken at.
 struct Mover_3_case {
@@ -1043,10 +1050,9 @@ TEST_CASE("CHK3D-4: the 3D movers against OOF3D's realisation, over seeds", "[mo
       REQUIRE(phasemesh::check_skeleton_3(s).problem == "");
       energies.push_back(mean_energy_3(s, runs, c.alpha));
     }
-    std::sort(energies.begin(), energies.end());
-    const double median = (energies[(seeds - 1) / 2] + energies[seeds / 2]) / 2;
+    const double median = median_of(energies);
     CHECK(median <= oof3d * (std::string(c.result) == "surfacesmooth1" ? 1.03 : 1.01));
-    CHECK(energies.front() < mean_energy_3(start, runs, c.alpha));
+    CHECK(*std::min_element(energies.begin(), energies.end()) < mean_energy_3(start, runs, c.alpha));
   }
 }
 
@@ -1137,8 +1143,7 @@ TEST_CASE("CHK3D-4: Rationalize against OOF3D's realisation, over seeds", "[rati
       REQUIRE(phasemesh::check_skeleton_3(s).problem == ""); // no illegal element either
       energies.push_back(mean_energy_3(s, runs, 0.3));
     }
-    std::sort(energies.begin(), energies.end());
-    const double median = (energies[(seeds - 1) / 2] + energies[seeds / 2]) / 2;
+    const double median = median_of(energies);
     CHECK(median <= oof3d * 1.01);
   }
 }

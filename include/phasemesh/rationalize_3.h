@@ -134,14 +134,16 @@ void carry_rationalized_groups(const Skeleton_3<K>& old, Skeleton_3<K>& result, 
   };
   out.selected_elements = elements(g.selected_elements);
   for (const auto& [name, members] : g.element_groups) out.element_groups[name] = elements(members);
-  // Nodes: the ones left, renumbered.
-  std::vector<std::uint32_t> renumber(old.number_of_nodes(), Tet_workspace_3<K>::none);
+  // Nodes: the ones left, renumbered (none: merged away or out of range).
+  constexpr std::uint32_t none = Tet_workspace_3<K>::none;
+  std::vector<std::uint32_t> renumber(old.number_of_nodes(), none);
   for (std::uint32_t n = 0; n < old_of_node.size(); ++n)
     if (old_of_node[n] < renumber.size()) renumber[old_of_node[n]] = n;
+  auto node = [&](std::uint32_t n) { return n < renumber.size() ? renumber[n] : none; };
   auto nodes = [&](const std::vector<std::uint32_t>& members) {
     std::vector<std::uint32_t> now;
     for (std::uint32_t n : members)
-      if (n < renumber.size() && renumber[n] != Tet_workspace_3<K>::none) now.push_back(renumber[n]);
+      if (node(n) != none) now.push_back(node(n));
     return now;
   };
   out.selected_nodes = nodes(g.selected_nodes);
@@ -153,9 +155,9 @@ void carry_rationalized_groups(const Skeleton_3<K>& old, Skeleton_3<K>& result, 
   auto segments = [&](const std::vector<Skeleton_3_groups::Segment>& members) {
     std::vector<Skeleton_3_groups::Segment> now;
     for (const auto& s : members) {
-      const auto a = nodes({s[0]}), b = nodes({s[1]});
-      if (a.empty() || b.empty() || sorted_intersection(around[a[0]], around[b[0]]).empty()) continue;
-      now.push_back({a[0], b[0]});
+      const std::uint32_t a = node(s[0]), b = node(s[1]);
+      if (a == none || b == none || sorted_intersection(around[a], around[b]).empty()) continue;
+      now.push_back({a, b});
     }
     return now;
   };
@@ -164,11 +166,11 @@ void carry_rationalized_groups(const Skeleton_3<K>& old, Skeleton_3<K>& result, 
   auto faces = [&](const std::vector<Skeleton_3_groups::Face>& members) {
     std::vector<Skeleton_3_groups::Face> now;
     for (const auto& f : members) {
-      const auto a = nodes({f[0]}), b = nodes({f[1]}), c = nodes({f[2]});
-      if (a.empty() || b.empty() || c.empty() ||
-          sorted_intersection(sorted_intersection(around[a[0]], around[b[0]]), around[c[0]]).empty())
+      const std::uint32_t a = node(f[0]), b = node(f[1]), c = node(f[2]);
+      if (a == none || b == none || c == none ||
+          sorted_intersection(sorted_intersection(around[a], around[b]), around[c]).empty())
         continue;
-      now.push_back({a[0], b[0], c[0]});
+      now.push_back({a, b, c});
     }
     return now;
   };
@@ -198,10 +200,11 @@ Rationalize_3_report rationalize_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
   if (criterion.limited())
     throw Invalid_parameter("rationalize_3: the Limited criteria are not available in 3D (average_energy or "
                             "unconditional)");
-  for (std::size_t e : targets.selected)
-    if (targets.kind == Element_targets::Kind::selected_elements && e >= skeleton.number_of_elements())
-      throw Invalid_parameter("rationalize_3: the target element " + std::to_string(e) + " is not in the skeleton (" +
-                              std::to_string(skeleton.number_of_elements()) + " elements)");
+  if (targets.kind == Element_targets::Kind::selected_elements)
+    for (std::size_t e : targets.selected)
+      if (e >= skeleton.number_of_elements())
+        throw Invalid_parameter("rationalize_3: the target element " + std::to_string(e) + " is not in the skeleton (" +
+                                std::to_string(skeleton.number_of_elements()) + " elements)");
   internal::check_volume_of_skeleton(skeleton, runs, "rationalize_3");
 
   const char* name = "rationalize_3";

@@ -82,7 +82,7 @@ public:
   };
 
   Tet_workspace_3(const Skeleton_3<K>& s, const Voxel_runs_3& runs, double alpha, bool float_positions)
-      : size_(s.size()), runs_(runs), alpha_(alpha), float_positions_(float_positions) {
+      : original_(s), runs_(runs), alpha_(alpha), float_positions_(float_positions) {
     for (Node n = 0; n < s.number_of_nodes(); ++n) {
       point_.push_back(s.point(n));
       fixed_.push_back(s.mobility(n));
@@ -100,17 +100,13 @@ public:
   }
 
   // --- the mesh -------------------------------------------------------------
-  std::size_t number_of_tets() const { return tets_.size(); }
   const Element& tet(Tet e) const { return tets_[e]; }
   bool dead(Tet e) const { return dead_[e] != 0; }
   const Point& point(Node n) const { return point_[n]; }
-  Mobility_3 fixed(Node n) const { return fixed_[n]; }
   const std::vector<Tet>& tets_of(Node n) const { return node_tets_[n]; }
   const std::vector<std::uint32_t>& parents(Tet e) const { return parents_[e]; }
-  double alpha() const { return alpha_; }
   const Measure& measure(Tet e) const { return measure_[e]; }
   double energy(Tet e) const { return effective_energy_3(alpha_, measure_[e].h.homogeneity, measure_[e].shape); }
-  double coordinate(const Point& p, int a) const { return CGAL::to_double(a == 0 ? p.x() : a == 1 ? p.y() : p.z()); }
   FT exact_coordinate(const Point& p, int a) const { return a == 0 ? p.x() : a == 1 ? p.y() : p.z(); }
 
   /// The live elements with both nodes (OOF3D's getSegmentElements).
@@ -119,7 +115,6 @@ public:
   std::vector<Tet> face_tets(Node a, Node b, Node c) const {
     return sorted_intersection(segment_tets(a, b), node_tets_[c]);
   }
-  bool segment_exists(Node a, Node b) const { return !segment_tets(a, b).empty(); }
   /// The element across the face (a, b, c) from e, or none.
   Tet sister(Tet e, Node a, Node b, Node c) const {
     for (Tet t : face_tets(a, b, c))
@@ -157,7 +152,7 @@ public:
   /// Whether p lies on box face `side` (as outer_face numbers them).
   bool on_side(const Point& p, int side) const {
     const int a = side / 2;
-    return exact_coordinate(p, a) == (side & 1 ? size_[a] : FT(0));
+    return exact_coordinate(p, a) == (side & 1 ? original_.size()[a] : FT(0));
   }
 
   /// The mean of the nodes' positions, ((a + b) + c) / n in each coordinate
@@ -190,12 +185,7 @@ public:
   /// box's size).
   Node add_node(const Point& p) {
     point_.push_back(p);
-    Mobility_3 m = 0;
-    for (int a = 0; a < 3; ++a) {
-      const FT v = exact_coordinate(p, a);
-      if (v == FT(0) || v == size_[a]) m = Mobility_3(m | (1 << a));
-    }
-    fixed_.push_back(m);
+    fixed_.push_back(original_.mobility_at(p));
     pinned_.push_back(0);
     node_dead_.push_back(0);
     node_tets_.emplace_back();
@@ -261,9 +251,11 @@ public:
   /// Measures the change (see the file comment) and puts every node back.
   void evaluate(Tet_change& c) const {
     auto& self = const_cast<Tet_workspace_3&>(*this);
-    std::set<Tet> before(c.removed.begin(), c.removed.end()), around;
+    // The elements the change takes out: removed or replaced.
+    std::set<Tet> gone(c.removed.begin(), c.removed.end());
     for (const Made& m : c.made)
-      if (m.replaces != none) before.insert(m.replaces);
+      if (m.replaces != none) gone.insert(m.replaces);
+    std::set<Tet> before = gone, around;
     for (const auto& move : c.moves)
       for (Tet e : node_tets_[move.first]) {
         before.insert(e);
@@ -291,17 +283,18 @@ public:
     std::size_t suspect_after = 0;
     double volume_after = 0;
     auto element_after = [&](const Element& t) {
-      if (illegal(t) || suspect(t)) c.legal = false;
+      const bool s = suspect(t);
+      suspect_after += s;
+      if (s || illegal(t)) c.legal = false;
       volume_after += volume(t);
     };
     for (Tet e : c.after_existing) element_after(tets_[e]);
     for (const Made& m : c.made) element_after(m.nodes);
     if (c.legal && !(std::abs(volume_after - volume_before) <= 1e-9 * std::abs(volume_before))) c.legal = false;
-    if (c.legal && (!conforming(c) || orphans_pinned_node(c))) c.legal = false;
+    if (c.legal && (!conforming(c, gone) || orphans_pinned_node(c, gone))) c.legal = false;
     if (c.legal) {
       double energy_after = 0;
       auto add = [&](const Element& t) {
-        suspect_after += suspect(t);
         c.after_measures.push_back(measure_of(t));
         const Measure& m = c.after_measures.back();
         energy_after += effective_energy_3(alpha_, m.h.homogeneity, m.shape);
@@ -319,12 +312,7 @@ public:
   void accept(const Tet_change& c) {
     for (const auto& [n, p] : c.moves) {
       point_[n] = p;
-      Mobility_3 m = fixed_[n];
-      for (int a = 0; a < 3; ++a) {
-        const FT v = exact_coordinate(p, a);
-        if (v == FT(0) || v == size_[a]) m = Mobility_3(m | (1 << a));
-      }
-      fixed_[n] = m;
+      fixed_[n] = Mobility_3(fixed_[n] | original_.mobility_at(p)); // a node moved onto the box's sides
     }
     std::size_t k = 0;
     for (Tet e : c.after_existing) measure_[e] = c.after_measures[k++];
@@ -371,7 +359,7 @@ public:
         elements.push_back(t);
         old_of_tet.push_back(e);
       }
-    Skeleton_3<K> out(size_, std::move(points), std::move(elements));
+    Skeleton_3<K> out(original_.size(), std::move(points), std::move(elements));
     for (Node n = 0; n < out.number_of_nodes(); ++n) out.set_pinned(n, pinned_[old_of_node[n]] != 0);
     for (Tet e = 0; e < out.number_of_elements(); ++e) {
       const Measure& m = measure_[old_of_tet[e]];
@@ -394,10 +382,7 @@ private:
 
   // Whether the change leaves a pinned node in no element (it would drop
   // out of the mesh: OOF3D's flattening can do that to a node of the box).
-  bool orphans_pinned_node(const Tet_change& c) const {
-    std::set<Tet> gone(c.removed.begin(), c.removed.end());
-    for (const Made& m : c.made)
-      if (m.replaces != none) gone.insert(m.replaces);
+  bool orphans_pinned_node(const Tet_change& c, const std::set<Tet>& gone) const {
     for (Tet e : gone)
       for (Node n : tets_[e]) {
         if (!pinned_[n]) continue;
@@ -411,10 +396,7 @@ private:
 
   // Every face of a made element lies, after the change, in exactly one
   // element on the box's boundary or in two with opposite orientations.
-  bool conforming(const Tet_change& c) const {
-    std::set<Tet> gone(c.removed.begin(), c.removed.end());
-    for (const Made& m : c.made)
-      if (m.replaces != none) gone.insert(m.replaces);
+  bool conforming(const Tet_change& c, const std::set<Tet>& gone) const {
     for (const Made& m : c.made)
       for (const auto& f : tetrahedron_faces) {
         const Node a = m.nodes[f[0]], b = m.nodes[f[1]], d = m.nodes[f[2]];
@@ -446,7 +428,7 @@ private:
     return true;
   }
 
-  std::array<FT, 3> size_;
+  const Skeleton_3<K>& original_; // the skeleton the pass started from: the box, mobility_at
   const Voxel_runs_3& runs_;
   double alpha_;
   bool float_positions_;
@@ -620,8 +602,7 @@ private:
   // OOF3D's mergeNode(n0, n1): n0 goes to n1; the elements with both go,
   // those with n0 only are remade with n1.
   void merge(Node n0, Node n1, std::vector<Change>& out) {
-    for (int a = 0; a < 3; ++a)
-      if (!w_.movable(n0, a) && w_.exact_coordinate(w_.point(n0), a) != w_.exact_coordinate(w_.point(n1), a)) return;
+    if (!w_.can_move_to(n0, w_.point(n1))) return; // OOF3D's canMergeWith
     const std::vector<Tet> top = w_.segment_tets(n0, n1);
     if (top.empty()) return;
     std::vector<Tet> iso;
