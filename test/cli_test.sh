@@ -564,7 +564,7 @@ assert n == m and n in (41 * 41, 42 * 42), (n, m)
 PY
 then ok; else bad "concurrent runs mixed their outputs"; fi
 
-# --- 3D: grid3d, refine3d, the node movers, stats3d -------------------------
+# --- 3D: grid3d, refine3d, the node movers, rationalize3d, auto3d, stats3d ---
 v3="$data/oof3d/5color_stack.tif"
 out=$("$tool" grid3d "$v3" --nx 4 --ny 4 --nz 4 -o "$work/g3.json" -o "$work/g3.vtu" -o "$work/g3.msh" -o "$work/g3.inp" 2>"$work/err")
 if [ $? -eq 0 ] && [ ! -s "$work/err" ] && "$python" - "$out" <<'PY'
@@ -649,6 +649,35 @@ for p, q in zip(a["nodes"], b["nodes"]):
 PY
   then ok; else bad "$mover: $out $(cat "$work/err")"; fi
 done
+# auto3d: the automatic 3D skeleton; every output, the cut planes as a PNG.
+out=$("$tool" auto3d "$v3" --progress yes -o "$work/a3d.json" -o "$work/a3d.vtu" -o "$work/a3d.msh" \
+      -o "$work/a3d.inp" -o "$work/a3d.png" 2>"$work/err")
+if [ $? -eq 0 ] && [ "$(grep -c '^phasemesh: ' "$work/err")" -eq 8 ] && "$python" - "$out" "$work/a3d.png" <<'PY'
+import json, struct, sys
+s = json.loads(sys.argv[1])
+assert s["illegal"] == 0 and s["homogeneity_index"] >= 0.95 and s["tetrahedra"] > 320, s
+png = open(sys.argv[2], "rb").read()
+assert png[:8] == b"\x89PNG\r\n\x1a\n"
+width, height = struct.unpack(">II", png[16:24])
+assert (width, height) == (3 * 320 + 20, 320), (width, height)
+PY
+then ok; else bad "auto3d: $out $(cat "$work/err")"; fi
+n3=$("$python" -c 'import json,sys; s=json.load(open(sys.argv[1])); print(len(s["nodes"]), len(s["elements"]))' "$work/a3d.json")
+set -- $n3
+if "$python" "$testdir/check_mesh_files.py" "$work/a3d.vtu" "$1" tetra="$2" && \
+   "$python" "$testdir/check_mesh_files.py" "$work/a3d.inp" "$1" tetra="$2"; then ok; else bad "auto3d output"; fi
+# The same skeleton again with the same seed; fractional units give the same grid.
+out2=$("$tool" auto3d "$v3" --maxscale 0.2 --minscale 0.05 --units fractional -o "$work/a3e.json")
+if [ $? -eq 0 ] && cmp -s "$work/a3d.json" "$work/a3e.json"; then ok; else bad "auto3d fractional: $out2"; fi
+# rationalize3d on the bad skeleton of OOF3D's rationalize test.
+out=$("$tool" rationalize3d --volume "$data/oof3d/categories_5color_6070737caf.json" --skeleton "$ref3/bad.skel.json" \
+      --alpha 0.3 --float-positions -o "$work/rat3.json" 2>"$work/err")
+if [ $? -eq 0 ] && "$python" - "$out" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+assert s["nodes"] == 444 and s["tetrahedra"] == 1852 and s["illegal"] == 0, s
+PY
+then ok; else bad "rationalize3d: $out $(cat "$work/err")"; fi
 for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
             "grid3d $v3 --nx 4 --ny 4 --nz 4 --arrangement liberal -o $work/bad3.json" \
             "grid3d $data/small.ppm $data/two_circles.png --nx 2 --ny 2 --nz 2 -o $work/bad3.json" \
@@ -664,7 +693,14 @@ for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
             "smooth3d --volume $v3 --skeleton $work/g3.json --targets bogus -o $work/bad3.json" \
             "smooth3d --volume $v3 --skeleton $work/g3.json --alpha 2 -o $work/bad3.json" \
             "surface-smooth3d --volume $v3 --skeleton $work/g3.json --gamma 1.5 -o $work/bad3.json" \
-            "snap-nodes3d --volume $v3 --skeleton $work/g3.json --targets node-group:x -o $work/bad3.json"; do
+            "snap-nodes3d --volume $v3 --skeleton $work/g3.json --targets node-group:x -o $work/bad3.json" \
+            "auto3d $v3 --units pixel -o $work/bad3.json" \
+            "auto3d $v3 --minscale 0.01 -o $work/bad3.json" \
+            "auto3d $v3 --maxscale 2 --minscale 3 -o $work/bad3.json" \
+            "auto3d $v3 --threshold 1.5 -o $work/bad3.json" \
+            "auto3d $v3 --arrangement liberal -o $work/bad3.json" \
+            "auto3d $v3 -o $work/bad3.json -o $work/bad3.png -o $v3" \
+            "rationalize3d --volume $v3 --skeleton $work/g3.json --acute 50 -o $work/bad3.json"; do
   # shellcheck disable=SC2086
   "$tool" $args >/dev/null 2>"$work/err"
   st=$?

@@ -2,7 +2,8 @@
 # test/demo_test.sh SOURCE_DIR BUILD_DIR WORK_DIR -- runs scripts/demo into
 # WORK_DIR (with the tool of BUILD_DIR) and opens every file it writes:
 # .vtu, .msh and .inp with meshio (the counts of the tool's summary line),
-# .json with Python's json, .svg with an XML parser, .png by its signature.
+# .json with Python's json, .svg with an XML parser, .png by its signature;
+# the 3D run's .vtu, .msh and .inp by their tetrahedra.
 set -euo pipefail
 source_dir=$1; build_dir=$2; work=$3
 rm -rf "$work"
@@ -12,7 +13,7 @@ python=/usr/bin/python3
 import json, sys, meshio
 work, log = sys.argv[1], open(sys.argv[2]).read().splitlines()
 summaries = [json.loads(l) for l in log if l.startswith("{")]
-assert len(summaries) == 3, summaries
+assert len(summaries) == 4, summaries
 mesh = summaries[0]
 assert mesh["homogeneity_index"] >= 0.99 and mesh["min_angle_deg"] >= 20 and mesh["max_angle_deg"] <= 150, mesh
 for name, s in zip(("ellipses484_mesh", "ellipses484", "small"), summaries):
@@ -25,6 +26,12 @@ for name, s in zip(("ellipses484_mesh", "ellipses484", "small"), summaries):
                 counts[b.type] = counts.get(b.type, 0) + len(b.data)
         assert len(m.points) == s["nodes"] and counts == {"triangle": s["triangles"], "quad": s["quads"]}, (name, ext)
 assert abs(summaries[2]["elements"] - 329) <= 0.15 * 329, summaries[2]
+volume = summaries[3]
+assert volume["illegal"] == 0 and volume["homogeneity_index"] >= 0.95, volume
+for ext in ("vtu", "msh", "inp"):
+    m = meshio.read("%s/5color.%s" % (work, ext))
+    tetra = sum(len(b.data) for b in m.cells if b.type == "tetra")
+    assert len(m.points) == volume["nodes"] and tetra == volume["tetrahedra"], ext
 PY
 for f in "$work"/*.json; do "$python" -c "import json,sys; json.load(open(sys.argv[1]))" "$f"; done
 for f in "$work"/*.svg; do "$python" -c "import sys,xml.dom.minidom as m; m.parse(sys.argv[1])" "$f"; done

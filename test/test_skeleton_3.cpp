@@ -6,10 +6,13 @@
 #include "test_support.h"
 
 #include <phasemesh/anneal_3.h>
+#include <phasemesh/auto_skeleton_3.h>
 #include <phasemesh/category_volumes_3.h>
 #include <phasemesh/energy_3.h>
 #include <phasemesh/fix_illegal_3.h>
 #include <phasemesh/grid_skeleton_3.h>
+#include <phasemesh/io/cut_planes_3.h>
+#include <phasemesh/io/read_image.h>
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
 #include <phasemesh/is_valid_skeleton_3.h>
@@ -18,6 +21,7 @@
 #include <phasemesh/rationalize_3.h>
 #include <phasemesh/refine_3.h>
 #include <phasemesh/smooth_3.h>
+#include <phasemesh/skeleton_statistics_3.h>
 #include <phasemesh/snap_nodes_3.h>
 
 #include <catch2/catch.hpp>
@@ -377,6 +381,25 @@ TEMPLATE_TEST_CASE("category volumes equal a voxel-by-voxel decomposition on ran
       if constexpr (exact) CHECK(got[c] == slow[c]);
       else CHECK(std::abs(CGAL::to_double(got[c]) - CGAL::to_double(slow[c])) <= 1e-12 * tet);
     }
+  }
+  // Tetrahedra within one voxel (and within a block of one category): the
+  // short cut without clipping, exactly the tetrahedron's volume.
+  std::uniform_int_distribution<int> fine(0, 8);
+  for (int tries = 0; tries < 200; ++tries) {
+    const std::size_t i = std::size_t(random() % 12), j = std::size_t(random() % 10), k = std::size_t(random() % 9);
+    Point p[4];
+    for (auto& q : p)
+      q = Point((FT(double(i)) + FT(fine(random)) / FT(8)) * FT(1.5), FT(double(j)) + FT(fine(random)) / FT(8),
+                (FT(double(k)) + FT(fine(random)) / FT(8)) * FT(0.5));
+    if (K().orientation_3_object()(p[0], p[1], p[2], p[3]) != CGAL::POSITIVE) continue;
+    std::vector<std::pair<std::uint32_t, FT>> fast;
+    phasemesh::category_volumes_3(runs, p[0], p[1], p[2], p[3], fast);
+    REQUIRE(fast.size() == 1);
+    CHECK(fast[0].first == volume.category(i, j, k));
+    const FT tet = phasemesh::signed_volume_3(p[0], p[1], p[2], p[3]);
+    if constexpr (exact) CHECK(fast[0].second == tet);
+    else CHECK(std::abs(CGAL::to_double(fast[0].second - tet)) <= 1e-12 * CGAL::to_double(tet));
+    CHECK(phasemesh::homogeneity_3(runs, p[0], p[1], p[2], p[3]).homogeneity == 1.0);
   }
 }
 
@@ -815,7 +838,9 @@ TEMPLATE_TEST_CASE("CHK3D-3: Snap Refine on OOF3D's bluegreen and 5color skeleto
     phasemesh::snap_refine_3(s, runs, phasemesh::parameters::refinement_targets(c.targets).min_distance(c.min_distance));
     const Skeleton_3<K> expected = phasemesh::read_skeleton_3_json<K>(reference_3(c.result));
     REQUIRE(s.number_of_nodes() == expected.number_of_nodes());
-    REQUIRE(s.number_of_elements() == expected.number_of_elements());
+    // Where a tie is decided otherwise, the alternatives may differ in their
+    // number of children: the counts agree only index for index.
+    if (c.index_for_index) REQUIRE(s.number_of_elements() == expected.number_of_elements());
     CHECK(phasemesh::check_skeleton_3(s).problem == "");
     // The transition points, index for index (OOF3D computes them in double
     // along its own formula: equal to 1e-12 of the box).
@@ -1476,4 +1501,197 @@ TEMPLATE_TEST_CASE("3D Snap Nodes: targets, pins, fixed coordinates, refusals an
   };
   CHECK_THROWS_AS(phasemesh::snap_nodes_3(s, runs, np::visitor(Throwing{})), std::runtime_error);
   for (std::uint32_t v = 0; v < s.number_of_nodes(); ++v) CHECK(s.point(v) == base.point(v));
+}
+
+namespace {
+
+namespace np = phasemesh::parameters;
+
+const std::vector<std::string> auto_3_steps = {"grid",        "refine", "refine", "snap refine",
+                                               "rationalize", "pin",    "smooth", "unpin"};
+
+struct Counting_auto_visitor : phasemesh::Auto_skeleton_visitor {
+  std::vector<std::string>* steps;
+  std::size_t* modifiers;
+  void started(const char*) { ++*modifiers; }
+  template <class Mesh>
+  void step(const phasemesh::Auto_step& s, const Mesh& mesh) {
+    CHECK(s.elements == mesh.number_of_elements());
+    CHECK((s.homogeneity_index > 0 && s.homogeneity_index <= 1));
+    steps->push_back(s.name);
+  }
+};
+
+/// Throws after the rationalize step.
+struct Throwing_auto_visitor : phasemesh::Auto_skeleton_visitor {
+  template <class Mesh>
+  void step(const phasemesh::Auto_step& s, const Mesh&) {
+    if (s.name == "rationalize") throw std::runtime_error("stop");
+  }
+};
+
+} // namespace
+
+TEMPLATE_TEST_CASE("auto_skeleton_3: 5color and bluegreen to a homogeneity index of 0.95, no illegal tetrahedron",
+                   "[auto3]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  struct Case {
+    const char* volume;
+    double minscale; // 0: the default
+    std::array<std::size_t, 3> grid;
+    std::size_t refinements;
+  };
+  // The default scales: 4 and 1 voxels (the floors), two bisections. Under
+  // Epeck (exact category volumes, 15 s for bluegreen at the defaults) one
+  // bisection, on bluegreen.
+  std::vector<Case> cases = {{"oof3d/categories_bluegreen_3a387c3334.json", 0, {3, 3, 3}, 2},
+                             {"oof3d/5color_stack.tif", 0, {5, 5, 5}, 2}};
+  if (exact) cases = {{"oof3d/categories_bluegreen_3a387c3334.json", 2, {3, 3, 3}, 1}};
+  for (const auto& c : cases) {
+    INFO(c.volume);
+    const Label_volume_3 volume = phasemesh::read_label_volume_3(bundled(c.volume));
+    const phasemesh::Voxel_runs_3 runs(volume);
+    Skeleton_3<K> s;
+    std::vector<std::string> steps;
+    std::size_t modifiers = 0;
+    const auto visitor = np::visitor(Counting_auto_visitor{{}, &steps, &modifiers});
+    const auto report = c.minscale > 0 ? phasemesh::auto_skeleton_3(s, runs, visitor.minscale(c.minscale))
+                                       : phasemesh::auto_skeleton_3(s, runs, visitor);
+    REQUIRE(phasemesh::check_skeleton_3(s).problem == "");
+    CHECK(report.grid == c.grid);
+    CHECK(report.refinements == c.refinements);
+    std::vector<std::string> expected = auto_3_steps;
+    if (c.refinements == 1) expected.erase(expected.begin() + 1);
+    CHECK(steps == expected);
+    CHECK(modifiers == c.refinements + 1 + 2 + 1); // refine, snap refine, rationalize twice, smooth
+    const auto fresh = phasemesh::skeleton_statistics_3(s, runs);
+    CHECK(report.statistics.illegal == 0);
+    CHECK(fresh.illegal == 0);
+    CHECK(report.statistics.homogeneity_index >= 0.95);
+    CHECK(std::abs(fresh.homogeneity_index - report.statistics.homogeneity_index) <= 1e-12);
+    CHECK(report.statistics.elements == s.number_of_elements());
+    // every element's measures written, nothing left pinned
+    for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+      const auto& t = s.element(e);
+      const auto h = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
+      CHECK(s.category(e) == h.category);
+      CHECK(std::abs(s.homogeneity(e) - h.homogeneity) <= 1e-12);
+      CHECK(!std::isnan(s.shape_energy(e)));
+    }
+    CHECK(phasemesh::pinned_nodes_3(s).empty());
+    if (exact) continue;
+    // the same seed, the same skeleton (and no visitor: the same result)
+    Skeleton_3<K> again;
+    phasemesh::auto_skeleton_3(again, volume);
+    CHECK(again.elements() == s.elements());
+    bool same_points = again.number_of_nodes() == s.number_of_nodes();
+    for (std::uint32_t n = 0; same_points && n < s.number_of_nodes(); ++n) same_points = again.point(n) == s.point(n);
+    CHECK(same_points);
+  }
+}
+
+TEST_CASE("auto_skeleton_3: units, step switches, refusals and the strong guarantee", "[auto3][errors]") {
+  using K = phasemesh_test::Epick;
+  using phasemesh::Length_unit_3;
+  Label_volume_3 volume = phasemesh::read_label_volume_3(bundled("oof3d/5color_stack.tif"));
+  const phasemesh::Voxel_runs_3 runs(volume);
+  Skeleton_3<K> voxel, fractional, physical;
+  phasemesh::auto_skeleton_3(voxel, runs, np::maxscale(4.0).minscale(1.0));
+  phasemesh::auto_skeleton_3(fractional, runs, np::maxscale(0.2).minscale(0.05).units(Length_unit_3::fractional));
+  CHECK(fractional.elements() == voxel.elements());
+  volume.set_physical_size(40, 40, 40);
+  const phasemesh::Voxel_runs_3 doubled(volume);
+  const auto report =
+      phasemesh::auto_skeleton_3(physical, doubled, np::maxscale(8.0).minscale(2.0).units(Length_unit_3::physical));
+  CHECK(report.grid == std::array<std::size_t, 3>{5, 5, 5});
+  CHECK(physical.elements() == voxel.elements());
+  // Steps switched off: grid and refinements alone, measures still written.
+  phasemesh::Auto_steps_3 none;
+  none.snap_refine = false;
+  none.rationalize_iterations = 0;
+  none.pin_internal_boundary_nodes = false;
+  none.smooth = false;
+  Skeleton_3<K> bare;
+  std::vector<std::string> steps;
+  std::size_t modifiers = 0;
+  phasemesh::auto_skeleton_3(bare, runs, np::auto_steps(none).visitor(Counting_auto_visitor{{}, &steps, &modifiers}));
+  CHECK(steps == std::vector<std::string>{"grid", "refine", "refine"});
+  Skeleton_3<K> by_hand;
+  phasemesh::make_grid_skeleton_3(by_hand, runs, 5, 5, 5);
+  for (int k = 0; k < 2; ++k)
+    phasemesh::refine_3(by_hand, runs,
+                        np::refinement_targets(phasemesh::Refinement_targets_3::heterogeneous_elements(0.9)).alpha(0.8));
+  CHECK(bare.elements() == by_hand.elements());
+  for (std::uint32_t e = 0; e < bare.number_of_elements(); ++e) CHECK(!std::isnan(bare.shape_energy(e)));
+  // Refusals leave the skeleton as it was.
+  const auto before = voxel.elements();
+  auto refused = [&](auto&& call) {
+    CHECK_THROWS_AS(call(), phasemesh::Invalid_parameter);
+    CHECK(voxel.elements() == before);
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  refused([&] { phasemesh::auto_skeleton_3(voxel, runs, np::maxscale(nan)); });
+  refused([&] { phasemesh::auto_skeleton_3(voxel, runs, np::maxscale(2.0).minscale(3.0)); });
+  refused([&] { phasemesh::auto_skeleton_3(voxel, runs, np::maxscale(4.0).minscale(0.05)); }); // below 1/16 voxel
+  refused([&] { phasemesh::auto_skeleton_3(voxel, runs, np::threshold(0.0)); });
+  refused([&] { phasemesh::auto_skeleton_3(voxel, runs, np::threshold(1.5)); });
+  refused([&] { phasemesh::auto_skeleton_3(voxel, runs, np::maxscale(1e-4).minscale(1e-4).units(Length_unit_3::fractional)); });
+  for (int bad = 0; bad < 4; ++bad) {
+    phasemesh::Auto_steps_3 steps_bad;
+    if (bad == 0) steps_bad.refine_alpha = 2;
+    if (bad == 1) steps_bad.snap_min_distance = -1;
+    if (bad == 2) steps_bad.rationalize_criterion = phasemesh::Acceptance_criterion::limited_average_energy(0.3, 0.5, 0.5);
+    if (bad == 3) steps_bad.arrangement = phasemesh::Arrangement::liberal;
+    refused([&] { phasemesh::auto_skeleton_3(voxel, runs, np::auto_steps(steps_bad)); });
+  }
+  // A visitor that throws in the middle leaves it as it was too.
+  CHECK_THROWS_AS(phasemesh::auto_skeleton_3(voxel, runs, np::visitor(Throwing_auto_visitor{})), std::runtime_error);
+  CHECK(voxel.elements() == before);
+}
+
+TEST_CASE("3D cut planes: the voxels' colours with the sections drawn over them", "[png][io][auto3]") {
+  using K = phasemesh_test::Epick;
+  const Label_volume_3 volume = phasemesh::read_label_volume_3(bundled("oof3d/5color_stack.tif"));
+  Skeleton_3<K> s;
+  phasemesh::make_grid_skeleton_3(s, volume, 2, 2, 2);
+  phasemesh::Cut_planes_options options;
+  options.panel_px = 100;
+  options.position = {0.5, 0.25, 0.8};
+  std::ostringstream png;
+  phasemesh::write_cut_planes_png(png, s, volume, options);
+  const std::string path = "test_cut_planes.png";
+  { std::ofstream(path, std::ios::binary) << png.str(); }
+  const phasemesh::Label_image picture = phasemesh::read_label_image(path);
+  std::remove(path.c_str());
+  REQUIRE(picture.width() == 3 * 100 + 2 * 10);
+  REQUIRE(picture.height() == 100);
+  std::vector<std::uint32_t> colours;
+  for (const auto& name : volume.category_names()) colours.push_back(std::uint32_t(std::stoul(name.substr(1), nullptr, 16)));
+  // Every pixel is its voxel's colour or a black line; the gaps are white.
+  const int normal[3] = {2, 1, 0}, right[3] = {0, 0, 1}, up[3] = {1, 2, 2};
+  std::size_t lines = 0, voxels = 0;
+  for (int p = 0; p < 3; ++p)
+    for (std::size_t y = 0; y < 100; ++y)
+      for (std::size_t x = 0; x < 100; ++x) {
+        std::array<std::size_t, 3> index{};
+        index[normal[p]] = std::min<std::size_t>(19, std::size_t(options.position[normal[p]] * 20));
+        index[right[p]] = std::size_t((double(x) + 0.5) / 5);
+        index[up[p]] = std::size_t((100 - (double(y) + 0.5)) / 5);
+        const std::uint32_t got =
+            picture.category_colours()[picture.category(110 * std::size_t(p) + x, picture.height() - 1 - y)];
+        const std::uint32_t want = colours[volume.category(index[0], index[1], index[2])];
+        if (got == want) ++voxels;
+        else if (got == 0x000000) ++lines;
+        else FAIL_CHECK("panel " << p << " pixel " << x << "," << y);
+      }
+  CHECK(lines > 3 * 4 * 100); // at least the cubes' sides
+  CHECK(voxels > 3 * 100 * 100 * 8 / 10);
+  for (std::size_t y = 0; y < 100; ++y)
+    CHECK(picture.category_colours()[picture.category(105, y)] == 0xffffff);
+  options.panel_px = 8;
+  CHECK_THROWS_AS(phasemesh::write_cut_planes_png(png, s, volume, options), phasemesh::Invalid_parameter);
+  options.panel_px = 100;
+  options.position[0] = 1.5;
+  CHECK_THROWS_AS(phasemesh::write_cut_planes_png(png, s, volume, options), phasemesh::Invalid_parameter);
 }

@@ -1,5 +1,6 @@
-// examples/phasemesh/commands_3.h -- the tool's 3D subcommands: grid3d,
-// refine3d, snap-refine3d and stats3d (doc/method_3.md). The conventions of the 2D ones:
+// examples/phasemesh/commands_3.h -- the tool's 3D subcommands: auto3d,
+// grid3d, refine3d, snap-refine3d, the node movers, rationalize3d and stats3d
+// (doc/method_3.md). The conventions of the 2D ones:
 // -o may repeat (.json, .vtu, .msh, .inp), one JSON summary line on success,
 // a one-line reason and status 1 (2 for bad options) on failure, all outputs
 // written or none.
@@ -9,17 +10,23 @@
 #include "tool.h"
 
 #include <phasemesh/anneal_3.h>
+#include <phasemesh/auto_skeleton_3.h>
 #include <phasemesh/category_volumes_3.h>
 #include <phasemesh/energy_3.h>
 #include <phasemesh/grid_skeleton_3.h>
+#include <phasemesh/io/cut_planes_3.h>
 #include <phasemesh/io/fe_mesh_3.h>
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
+#include <phasemesh/rationalize_3.h>
 #include <phasemesh/refine_3.h>
+#include <phasemesh/skeleton_statistics_3.h>
 #include <phasemesh/smooth_3.h>
 #include <phasemesh/snap_nodes_3.h>
 
 #include <chrono>
+#include <cstdio>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -61,48 +68,31 @@ struct Volume_options {
   }
 };
 
+/// Writes `s` in the format of `extension`; .png is the three cut planes
+/// through `volume` (io/cut_planes_3.h).
 inline void write_skeleton_3(const std::string& extension, std::ostream& out, const Skeleton3& s,
-                             const phasemesh::Skeleton_3_file_info* info) {
+                             const phasemesh::Skeleton_3_file_info* info, const phasemesh::Label_volume_3& volume) {
   if (extension == "json") phasemesh::write_skeleton_3_json(out, s, info);
   else if (extension == "vtu") phasemesh::write_vtu_3(out, s);
   else if (extension == "msh") phasemesh::write_gmsh_3(out, s);
   else if (extension == "inp") phasemesh::write_abaqus_3(out, s);
+  else if (extension == "png") phasemesh::write_cut_planes_png(out, s, volume);
 }
 
-/// The summary line of a 3D skeleton (elements' category and homogeneity
-/// written): counts, the volume-weighted homogeneity index over the legal
-/// tetrahedra, OOF3D's shape energy, the dihedral angles.
+/// The summary line of a 3D skeleton (elements' homogeneity written):
+/// skeleton_statistics_3's counts, volume-weighted homogeneity index over the
+/// legal tetrahedra, OOF3D's shape energy and dihedral angles.
 inline nlohmann::ordered_json summary_3(const Skeleton3& s, double seconds) {
-  double volume = 0, weighted = 0, shape_sum = 0, shape_max = -std::numeric_limits<double>::infinity();
-  double min_dihedral = 180, max_dihedral = 0;
-  std::size_t illegal = 0;
-  for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
-    const auto& t = s.element(e);
-    const auto &p0 = s.point(t[0]), &p1 = s.point(t[1]), &p2 = s.point(t[2]), &p3 = s.point(t[3]);
-    const double energy = phasemesh::Oof3d_shape_energy_3()(p0, p1, p2, p3);
-    shape_sum += energy;
-    shape_max = std::max(shape_max, energy);
-    for (double a : phasemesh::dihedral_angles_3(p0, p1, p2, p3)) {
-      min_dihedral = std::min(min_dihedral, a);
-      max_dihedral = std::max(max_dihedral, a);
-    }
-    if (phasemesh::is_illegal_tetrahedron(p0, p1, p2, p3)) {
-      ++illegal;
-      continue;
-    }
-    const double v = CGAL::to_double(phasemesh::signed_volume_3(p0, p1, p2, p3));
-    volume += v;
-    weighted += v * s.homogeneity(e);
-  }
+  const phasemesh::Skeleton_statistics_3 t = phasemesh::skeleton_statistics_3(s);
   nlohmann::ordered_json j;
-  j["nodes"] = s.number_of_nodes();
-  j["tetrahedra"] = s.number_of_elements();
-  j["illegal"] = illegal;
-  j["homogeneity_index"] = volume > 0 ? weighted / volume : 0.0;
-  j["mean_shape_energy"] = s.number_of_elements() ? shape_sum / double(s.number_of_elements()) : 0.0;
-  j["max_shape_energy"] = shape_max;
-  j["min_dihedral_deg"] = min_dihedral;
-  j["max_dihedral_deg"] = max_dihedral;
+  j["nodes"] = t.nodes;
+  j["tetrahedra"] = t.elements;
+  j["illegal"] = t.illegal;
+  j["homogeneity_index"] = t.homogeneity_index;
+  j["mean_shape_energy"] = t.mean_shape_energy;
+  j["max_shape_energy"] = t.elements ? t.max_shape_energy : -std::numeric_limits<double>::infinity();
+  j["min_dihedral_deg"] = t.min_dihedral_deg;
+  j["max_dihedral_deg"] = t.max_dihedral_deg;
   j["seconds"] = seconds;
   return j;
 }
@@ -153,7 +143,7 @@ inline nlohmann::json microstructure_of(const phasemesh::Label_volume_3& v) {
 
 struct Grid3d_command {
   Volume_options volume;
-  Outputs outputs{{"json", "vtu", "msh", "inp"}};
+  Outputs outputs{{"json", "vtu", "msh", "inp", "png"}};
   std::size_t nx = 0, ny = 0, nz = 0;
   std::string arrangement = "moderate";
 
@@ -183,7 +173,7 @@ struct Grid3d_command {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     phasemesh::Skeleton_3_file_info info;
     info.microstructure = microstructure_of(v);
-    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, s, &info); });
+    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, s, &info, v); });
     std::cout << summary_3(s, seconds).dump() << std::endl;
   }
 };
@@ -249,7 +239,7 @@ inline phasemesh::Refinement_targets_3 targets_of(const std::string& text) {
 
 struct Refine3d_command {
   Volume_options volume;
-  Outputs outputs{{"json", "vtu", "msh", "inp"}};
+  Outputs outputs{{"json", "vtu", "msh", "inp", "png"}};
   std::string skeleton, targets = "heterogeneous:0.9", criterion = "unconditional";
   double alpha = 0.3, min_distance = 1.0;
   unsigned int seed = 17;
@@ -289,7 +279,8 @@ struct Refine3d_command {
     if (snap) phasemesh::snap_refine_3(in.skeleton, runs, parameters.min_distance(min_distance));
     else phasemesh::refine_3(in.skeleton, runs, parameters);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info); });
+    outputs.write(
+        [&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info, *in.volume); });
     std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;
   }
 };
@@ -315,7 +306,7 @@ inline phasemesh::Node_targets_3 node_targets_of(const std::string& text) {
 struct Move3d_command {
   enum class Mover { anneal, smooth, surface_smooth, snap_nodes };
   Volume_options volume;
-  Outputs outputs{{"json", "vtu", "msh", "inp"}};
+  Outputs outputs{{"json", "vtu", "msh", "inp", "png"}};
   std::string skeleton, targets = "all";
   double alpha = 0.3, temperature = 0, delta = 1.0, gamma = 0.1;
   std::size_t iterations = 5;
@@ -382,8 +373,126 @@ struct Move3d_command {
       phasemesh::snap_nodes_3(in.skeleton, runs,
                               np::node_targets(t).alpha(alpha).random_seed(seed).float_positions(float_positions));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info); });
+    outputs.write(
+        [&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info, *in.volume); });
     std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;
+  }
+};
+
+/// rationalize3d: OOF3D's Rationalize (RemoveBadTetrahedra).
+struct Rationalize3d_command {
+  Volume_options volume;
+  Outputs outputs{{"json", "vtu", "msh", "inp", "png"}};
+  std::string skeleton;
+  double alpha = 0.3, acute = 15, obtuse = 150;
+  bool automatic = false, float_positions = false;
+  unsigned int seed = 17;
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("rationalize3d", "remove badly shaped tetrahedra of a 3D skeleton by merging, "
+                                                  "flipping and moving nodes, as OOF3D's Rationalize");
+    volume.add_to(*c, false);
+    c->add_option("--skeleton", skeleton, "the 3D skeleton (.json)")->required();
+    c->add_option("--alpha", alpha, "weight of homogeneity against shape in the energy (default 0.3)");
+    c->add_option("--acute", acute, "a face corner or dihedral angle at most this is bad, degrees (default 15)");
+    c->add_option("--obtuse", obtuse, "a face corner or dihedral angle at least this is bad, degrees (default 150)");
+    c->add_flag("--automatic", automatic, "propose every fix for every tetrahedron, whatever its angles");
+    c->add_option("--seed", seed, "seed of OOF3D's generator (default 17, OOF3D's)");
+    c->add_flag("--float-positions", float_positions, "round every new position to single precision, as OOF3D");
+    outputs.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    phasemesh::Rationalizers_3 r;
+    r.acute_angle_deg = acute;
+    r.obtuse_angle_deg = obtuse;
+    r.automatic = automatic;
+    r.check();
+    Skeleton_3_input in = Skeleton_3_input::read_for(skeleton, volume, outputs);
+    const auto start = std::chrono::steady_clock::now();
+    namespace np = phasemesh::parameters;
+    phasemesh::rationalize_3(in.skeleton, phasemesh::Voxel_runs_3(*in.volume),
+                             np::alpha(alpha).rationalizers(r).random_seed(seed).float_positions(float_positions));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    outputs.write(
+        [&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, in.skeleton, &in.info, *in.volume); });
+    std::cout << summary_3(in.skeleton, seconds).dump() << std::endl;
+  }
+};
+
+/// Prints one line per step of auto_skeleton_3 on stderr.
+struct Progress_3_visitor : phasemesh::Auto_skeleton_visitor {
+  void step(const phasemesh::Auto_step& s, const Skeleton3&) {
+    std::fprintf(stderr, "phasemesh: %-12s %8zu tetrahedra  homogeneity index %.4f  %.3f s\n", s.name.c_str(),
+                 s.elements, s.homogeneity_index, s.seconds);
+  }
+};
+
+/// auto3d: the automatic 3D skeleton (phasemesh/auto_skeleton_3.h).
+struct Auto3d_command {
+  Volume_options volume;
+  Outputs outputs{{"json", "vtu", "msh", "inp", "png"}};
+  std::optional<double> maxscale, minscale;
+  double threshold = 0.9;
+  std::string units = "voxel", progress = "auto", arrangement = "moderate";
+  unsigned int seed = 17;
+  phasemesh::Auto_steps_3 steps;
+  std::size_t smooth_iterations = 5;
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("auto3d", "the automatic 3D skeleton: grid at maxscale, refinement of heterogeneous "
+                                           "tetrahedra to minscale, snap refine, rationalize, smooth");
+    volume.add_to(*c, true);
+    c->add_option("--maxscale", maxscale, "largest element size in --units (default 60 S / 484, at least 4 voxels; "
+                                          "S the geometric mean of the box's sides)");
+    c->add_option("--minscale", minscale, "size at which refinement stops (default 20 S / 484, at least 1 voxel)");
+    c->add_option("--threshold", threshold, "homogeneity below which a tetrahedron is refined, in (0, 1] (default 0.9)");
+    c->add_option("--units", units, "units of the scales: voxel (default), physical or fractional");
+    c->add_option("--seed", seed, "seed of every randomised step (default 17, OOF3D's)");
+    c->add_option("--arrangement", arrangement, "the grid's cube cutting: moderate (default) or middling");
+    c->add_option("--refine-alpha", steps.refine_alpha, "alpha of Refine's choice of rule (default 0.8)");
+    c->add_option("--snap-min-distance", steps.snap_min_distance,
+                  "Snap Refine divides a segment only this many largest voxel edges from its ends (default 1)");
+    c->add_option("--rationalize-iterations", steps.rationalize_iterations,
+                  "passes of Rationalize, 0 for none (default 2)");
+    c->add_option("--smooth-iterations", smooth_iterations, "iterations of Smooth, 0 for none (default 5)");
+    c->add_option("--progress", progress, "a line per step on stderr: auto (when stderr is a terminal), yes or no");
+    outputs.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    phasemesh::Length_unit_3 u;
+    if (units == "voxel") u = phasemesh::Length_unit_3::voxel;
+    else if (units == "physical") u = phasemesh::Length_unit_3::physical;
+    else if (units == "fractional") u = phasemesh::Length_unit_3::fractional;
+    else throw phasemesh::Invalid_parameter("unknown --units '" + units + "': use voxel, physical or fractional");
+    if (arrangement != "moderate" && arrangement != "middling")
+      throw phasemesh::Invalid_parameter("unknown --arrangement '" + arrangement + "': use moderate or middling");
+    steps.arrangement = arrangement == "middling" ? phasemesh::Arrangement::middling : phasemesh::Arrangement::moderate;
+    steps.smooth = smooth_iterations > 0;
+    if (steps.smooth) steps.smooth_iterations = phasemesh::Iteration_control::fixed(smooth_iterations);
+    steps.check();
+    const bool show = shows_progress(progress);
+    outputs.check(volume.paths);
+    const phasemesh::Label_volume_3 v = volume.read();
+    const phasemesh::Voxel_runs_3 runs(v);
+    const auto defaults = phasemesh::default_auto_scales_3(runs, u);
+    const double max_scale = maxscale ? *maxscale : defaults.first;
+    const double min_scale = minscale ? *minscale : std::min(max_scale, defaults.second);
+    namespace np = phasemesh::parameters;
+    const auto parameters =
+        np::maxscale(max_scale).minscale(min_scale).threshold(threshold).units(u).random_seed(seed).auto_steps(steps);
+    Skeleton3 s;
+    Progress_3_visitor visitor;
+    // seconds: the steps alone (the progress lines' measurements excluded)
+    const double seconds = show ? phasemesh::auto_skeleton_3(s, runs, parameters.visitor(std::ref(visitor))).seconds
+                                : phasemesh::auto_skeleton_3(s, runs, parameters).seconds;
+    phasemesh::Skeleton_3_file_info info;
+    info.microstructure = microstructure_of(v);
+    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, s, &info, v); });
+    std::cout << summary_3(s, seconds).dump() << std::endl;
   }
 };
 

@@ -51,14 +51,6 @@ int fail(const std::string& reason, int status) {
   return status;
 }
 
-/// Whether --progress VALUE prints progress lines (auto: when stderr is a
-/// terminal).
-bool shows_progress(const std::string& progress) {
-  if (progress != "auto" && progress != "yes" && progress != "no")
-    throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
-  return progress == "yes" || (progress == "auto" && isatty(2));
-}
-
 /// The file a --targets selected...:FILE names, or "".
 std::string selection_file(const std::string& targets) {
   const std::size_t colon = targets.find(':');
@@ -720,6 +712,10 @@ int main(int argc, char** argv) {
   smooth3d.add_to(app, Move3d_command::Mover::smooth);
   surface_smooth3d.add_to(app, Move3d_command::Mover::surface_smooth);
   snap_nodes3d.add_to(app, Move3d_command::Mover::snap_nodes);
+  Rationalize3d_command rationalize3d;
+  rationalize3d.add_to(app);
+  Auto3d_command auto3d;
+  auto3d.add_to(app);
   Stats3d_command stats3d;
   stats3d.add_to(app);
   signals::install();

@@ -80,6 +80,14 @@ struct Image_options {
   }
 };
 
+/// Whether --progress VALUE prints progress lines (auto: when stderr is a
+/// terminal).
+inline bool shows_progress(const std::string& progress) {
+  if (progress != "auto" && progress != "yes" && progress != "no")
+    throw phasemesh::Invalid_parameter("unknown --progress '" + progress + "': use auto, yes or no");
+  return progress == "yes" || (progress == "auto" && isatty(2));
+}
+
 /// The finite number `text` is, for option `option` (e.g. "--targets
 /// heterogeneous"); throws Invalid_parameter naming both otherwise.
 inline double threshold_of(const std::string& text, const std::string& option) {

@@ -216,8 +216,10 @@ inline std::pair<double, double> default_auto_scales(const Domain& domain, Units
 
 namespace internal {
 
-template <class Visitor, class Mesh>
-void report_step(Visitor& visitor, Auto_skeleton_report& report, Auto_step step, const Mesh& mesh) {
+/// Adds `step` to `report` (an Auto_skeleton_report or Auto_skeleton_3_report)
+/// and tells the visitor.
+template <class Visitor, class Report, class Mesh>
+void report_step(Visitor& visitor, Report& report, Auto_step step, const Mesh& mesh) {
   report.seconds += step.seconds;
   report.steps.push_back(step);
   unwrap_visitor(visitor).step(report.steps.back(), mesh);

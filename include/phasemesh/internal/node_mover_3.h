@@ -110,20 +110,6 @@ std::vector<std::uint32_t> internal_boundary_nodes_3(const Skeleton_3<K>& skelet
   return nodes;
 }
 
-/// Throws Invalid_parameter unless `runs` is a volume of the skeleton's box.
-template <class K>
-void check_volume_of_skeleton(const Skeleton_3<K>& skeleton, const Voxel_runs_3& runs, const char* who) {
-  if (runs.width() == 0 || runs.height() == 0 || runs.depth() == 0)
-    throw Invalid_parameter(std::string(who) + " needs the skeleton's volume");
-  for (int a = 0; a < 3; ++a) {
-    const double s = CGAL::to_double(skeleton.size()[a]), v = runs.physical_size()[a];
-    if (!(std::abs(s - v) <= 1e-9 * std::max(s, v)))
-      throw Invalid_parameter(std::string(who) + ": the volume's physical size differs from the skeleton's box (" +
-                              std::to_string(v) + " against " + std::to_string(s) + " along axis " +
-                              std::to_string(a) + ")");
-  }
-}
-
 /// The elements around every node of a 3D skeleton, and the neighbour rules
 /// the movers and Fix Illegal share.
 template <class K>
