@@ -40,3 +40,9 @@ add_executable(bench_refine_3 bench_refine_3.cpp)
 target_link_libraries(bench_refine_3 PRIVATE phasemesh::phasemesh)
 add_executable(structure_3 structure_3.cpp)
 target_link_libraries(structure_3 PRIVATE phasemesh::phasemesh)
+
+# 3D: auto3d against CGAL Mesh_3 of the same labelled volume (a plain program:
+# one JSON line per run, each run its own process for its peak memory)
+find_package(CGAL REQUIRED COMPONENTS ImageIO)
+add_executable(compare_mesh3 compare_mesh3.cpp)
+target_link_libraries(compare_mesh3 PRIVATE phasemesh::io CGAL::CGAL_ImageIO)
