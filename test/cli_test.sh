@@ -564,7 +564,7 @@ assert n == m and n in (41 * 41, 42 * 42), (n, m)
 PY
 then ok; else bad "concurrent runs mixed their outputs"; fi
 
-# --- 3D: grid3d, refine3d, the node movers, rationalize3d, auto3d, stats3d ---
+# --- 3D: grid3d, refine3d, the movers, rationalize3d, auto3d, mesh3d, stats3d
 v3="$data/oof3d/5color_stack.tif"
 out=$("$tool" grid3d "$v3" --nx 4 --ny 4 --nz 4 -o "$work/g3.json" -o "$work/g3.vtu" -o "$work/g3.msh" -o "$work/g3.inp" 2>"$work/err")
 if [ $? -eq 0 ] && [ ! -s "$work/err" ] && "$python" - "$out" <<'PY'
@@ -669,6 +669,19 @@ if "$python" "$testdir/check_mesh_files.py" "$work/a3d.vtu" "$1" tetra="$2" && \
 # The same skeleton again with the same seed; fractional units give the same grid.
 out2=$("$tool" auto3d "$v3" --maxscale 0.2 --minscale 0.05 --units fractional -o "$work/a3e.json")
 if [ $? -eq 0 ] && cmp -s "$work/a3d.json" "$work/a3e.json"; then ok; else bad "auto3d fractional: $out2"; fi
+# mesh3d: the volume mesh at its defaults (homogeneity 0.98, dihedral angles >= 10 degrees).
+out=$("$tool" mesh3d "$v3" -o "$work/m3d.json" -o "$work/m3d.vtu" -o "$work/m3d.msh" -o "$work/m3d.inp" \
+      -o "$work/m3d.png" 2>"$work/err")
+if [ $? -eq 0 ] && [ ! -s "$work/err" ] && "$python" - "$out" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+assert s["tetrahedra"] == 14738 and s["illegal"] == 0, s
+assert s["homogeneity_index"] >= 0.98 and s["min_dihedral_deg"] >= 10, s
+PY
+then ok; else bad "mesh3d: $out $(cat "$work/err")"; fi
+if "$python" "$testdir/check_mesh_files.py" "$work/m3d.vtu" 2979 tetra=14738 && \
+   "$python" "$testdir/check_mesh_files.py" "$work/m3d.inp" 2979 tetra=14738 && \
+   "$python" "$testdir/check_mesh_files.py" "$work/m3d.msh" 2979 tetra=14738 triangle=1262; then ok; else bad "mesh3d output"; fi
 # rationalize3d on the bad skeleton of OOF3D's rationalize test.
 out=$("$tool" rationalize3d --volume "$data/oof3d/categories_5color_6070737caf.json" --skeleton "$ref3/bad.skel.json" \
       --alpha 0.3 --float-positions -o "$work/rat3.json" 2>"$work/err")
@@ -700,7 +713,11 @@ for args in "grid3d $v3 --nx 0 --ny 4 --nz 4 -o $work/bad3.json" \
             "auto3d $v3 --threshold 1.5 -o $work/bad3.json" \
             "auto3d $v3 --arrangement liberal -o $work/bad3.json" \
             "auto3d $v3 -o $work/bad3.json -o $work/bad3.png -o $v3" \
-            "rationalize3d --volume $v3 --skeleton $work/g3.json --acute 50 -o $work/bad3.json"; do
+            "rationalize3d --volume $v3 --skeleton $work/g3.json --acute 50 -o $work/bad3.json" \
+            "mesh3d $v3 --homogeneity 1.5 -o $work/bad3.json" \
+            "mesh3d $v3 --min-dihedral 50 -o $work/bad3.json" \
+            "mesh3d $v3 --max-size 0 -o $work/bad3.json" \
+            "mesh3d $v3 --units pixel -o $work/bad3.json"; do
   # shellcheck disable=SC2086
   "$tool" $args >/dev/null 2>"$work/err"
   st=$?

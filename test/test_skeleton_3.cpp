@@ -16,6 +16,7 @@
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
 #include <phasemesh/is_valid_skeleton_3.h>
+#include <phasemesh/mesh_volume_3.h>
 #include <phasemesh/modifier_visitor.h>
 #include <phasemesh/pin_nodes_3.h>
 #include <phasemesh/rationalize_3.h>
@@ -872,9 +873,10 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine, the node movers an
   using U = phasemesh::Length_unit_3;
   using Exact = phasemesh::internal::Exact_value_type<typename K::FT>;
   constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
-  // 40 sequences per double kernel, 3 under Epeck; PHASEMESH_LONG_TESTS=N
-  // runs N / 10 (the 2D battery's switch).
-  std::size_t sequences = exact ? 3 : 40;
+  // 490 sequences per double kernel and 20 under Epeck, 1,000 in all (under
+  // the sanitizers 40 and 3); PHASEMESH_LONG_TESTS=N runs N / 10 per kernel
+  // (the 2D battery's switch: 10,000 on demand gives 1,000 each).
+  std::size_t sequences = sanitized_build ? (exact ? 3 : 40) : (exact ? 20 : 490);
   if (const char* n = std::getenv("PHASEMESH_LONG_TESTS")) sequences = std::max<std::size_t>(1, std::size_t(std::atol(n)) / 10);
   for (std::size_t sequence = 0; sequence < sequences; ++sequence) {
     INFO("sequence " << sequence);
@@ -1694,4 +1696,174 @@ TEST_CASE("3D cut planes: the voxels' colours with the sections drawn over them"
   options.panel_px = 100;
   options.position[0] = 1.5;
   CHECK_THROWS_AS(phasemesh::write_cut_planes_png(png, s, volume, options), phasemesh::Invalid_parameter);
+}
+
+namespace {
+
+/// A volume of three phases: a matrix, two thin tilted films two voxels
+/// thick, and specks of one to three voxels (the mesh3d acceptance's kind).
+Label_volume_3 films_and_specks(std::size_t n, unsigned seed) {
+  std::vector<std::uint32_t> voxels(n * n * n, 0);
+  const double films[2][4] = {{0.1, 0.2, 1.0, 0.35}, {0.3, -0.1, 1.0, 0.75}};
+  for (const auto& f : films) {
+    const double length = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t j = 0; j < n; ++j)
+        for (std::size_t i = 0; i < n; ++i) {
+          const double s = (f[0] * (double(i) + 0.5) + f[1] * (double(j) + 0.5) + f[2] * (double(k) + 0.5)) / length -
+                           f[3] * double(n);
+          if (std::abs(s) <= 1.0) voxels[i + n * (j + n * k)] = 1;
+        }
+  }
+  std::mt19937 random(seed);
+  for (std::size_t s = 0; s < std::max<std::size_t>(1, n * n * n / 2000); ++s) {
+    const std::size_t size = 1 + random() % 3;
+    const std::size_t i = random() % (n - size + 1), j = random() % (n - size + 1), k = random() % (n - size + 1);
+    for (std::size_t dk = 0; dk < size; ++dk)
+      for (std::size_t dj = 0; dj < size; ++dj)
+        for (std::size_t di = 0; di < size; ++di) voxels[i + di + n * (j + dj + n * (k + dk))] = 2;
+  }
+  return Label_volume_3(n, n, n, voxels);
+}
+
+/// Records a modifier visitor's calls.
+struct Recording_visitor : phasemesh::Modifier_visitor {
+  std::vector<std::string>* calls;
+  explicit Recording_visitor(std::vector<std::string>* c) : calls(c) {}
+  void started(const char* m) { calls->push_back(std::string("started ") + m); }
+  void finished(const char* m) { calls->push_back(std::string("finished ") + m); }
+};
+
+/// Checks a mesh of mesh_volume_3: valid, the target reached, the floor
+/// kept, the measures written.
+template <class K>
+void check_volume_mesh(const Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& runs, double target, double floor) {
+  REQUIRE(phasemesh::check_skeleton_3(s).problem == "");
+  const auto fresh = phasemesh::skeleton_statistics_3(s, runs);
+  CHECK(fresh.illegal == 0);
+  CHECK(fresh.homogeneity_index >= target);
+  CHECK(fresh.min_dihedral_deg >= floor);
+  for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+    const auto& t = s.element(e);
+    const auto h = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
+    CHECK(s.category(e) == h.category);
+    CHECK(std::abs(s.homogeneity(e) - h.homogeneity) <= 1e-12);
+  }
+  CHECK(s.groups().face_boundaries.size() == 6);
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("mesh_volume_3: the homogeneity target with every dihedral angle at least 45 degrees",
+                   "[mesh3]", PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  struct Case {
+    std::string name;
+    Label_volume_3 volume;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"bluegreen", phasemesh::read_label_volume_3(bundled("oof3d/categories_bluegreen_3a387c3334.json"))});
+  if (!exact) {
+    cases.push_back({"5color", phasemesh::read_label_volume_3(bundled("oof3d/5color_stack.tif"))});
+    cases.push_back({"films and specks 32^3", films_and_specks(32, 5)});
+  }
+  for (const auto& c : cases) {
+    const phasemesh::Voxel_runs_3 runs(c.volume);
+    for (double target : {0.95, 0.98}) {
+      INFO(c.name << " at " << target);
+      Skeleton_3<K> s;
+      const auto report = phasemesh::mesh_volume_3(s, runs, np::homogeneity(target));
+      check_volume_mesh(s, runs, target, 45.0 - 1e-9);
+      CHECK(report.statistics.elements == s.number_of_elements());
+      CHECK(report.grids_tried >= 1);
+      // the same mesh again (the method has no random step)
+      Skeleton_3<K> again;
+      phasemesh::mesh_volume_3(again, c.volume, np::homogeneity(target));
+      CHECK(again.elements() == s.elements());
+    }
+  }
+}
+
+TEST_CASE("mesh_volume_3: the numbers of doc/mesh_volume_3.md, the size bound, refusals and the strong guarantee",
+          "[mesh3][errors]") {
+  using K = phasemesh_test::Epick;
+  const Label_volume_3 five = phasemesh::read_label_volume_3(bundled("oof3d/5color_stack.tif"));
+  const phasemesh::Voxel_runs_3 runs(five);
+  Skeleton_3<K> s;
+  // 5color at 0.98: the aligned grid of 4-voxel cubes, 14,738 tetrahedra
+  auto report = phasemesh::mesh_volume_3(s, runs);
+  CHECK(report.aligned);
+  CHECK(report.grid == std::array<std::size_t, 3>{5, 5, 5});
+  CHECK(s.number_of_elements() == 14738);
+  check_volume_mesh(s, runs, 0.98, 45.0 - 1e-9);
+  // the size bound: no edge longer than 3 voxels
+  Skeleton_3<K> bounded;
+  phasemesh::mesh_volume_3(bounded, runs, np::max_size(3.0));
+  double longest = 0;
+  for (const auto& t : bounded.elements())
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        longest = std::max(longest, std::sqrt(CGAL::to_double(CGAL::squared_distance(bounded.point(t[a]), bounded.point(t[b])))));
+  CHECK(longest <= 3.0 + 1e-12);
+  check_volume_mesh(bounded, runs, 0.98, 45.0 - 1e-9);
+  // fractional units: 0.15 of the 20-voxel side is 3 voxels
+  Skeleton_3<K> fractional;
+  phasemesh::mesh_volume_3(fractional, runs, np::max_size(0.15).units(phasemesh::Length_unit_3::fractional));
+  CHECK(fractional.elements() == bounded.elements());
+  // a visitor hears every grid tried
+  std::vector<std::string> calls;
+  phasemesh::mesh_volume_3(fractional, runs, np::visitor(Recording_visitor{&calls}));
+  CHECK(std::count(calls.begin(), calls.end(), "started mesh_volume_3") == long(report.grids_tried));
+  // refusals leave the skeleton as it was
+  const auto before = s.elements();
+  auto refused = [&](auto&& call) {
+    CHECK_THROWS_AS(call(), phasemesh::Invalid_parameter);
+    CHECK(s.elements() == before);
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  refused([&] { phasemesh::mesh_volume_3(s, runs, np::homogeneity(0.0)); });
+  refused([&] { phasemesh::mesh_volume_3(s, runs, np::homogeneity(1.5)); });
+  refused([&] { phasemesh::mesh_volume_3(s, runs, np::homogeneity(nan)); });
+  refused([&] { phasemesh::mesh_volume_3(s, runs, np::min_dihedral(50.0)); });
+  refused([&] { phasemesh::mesh_volume_3(s, runs, np::max_size(0.0)); });
+  refused([&] { phasemesh::mesh_volume_3(s, runs, np::max_size(nan)); });
+  refused([&] { phasemesh::mesh_volume_3(s, runs, np::max_size(0.1)); }); // below sqrt(3)/8 voxel
+  // Voxels 1 x 1 x 5 in an 8 x 8 x 5 box: the aligned grid's boxes are flat
+  // and the coarse one's 4 x 4 x 5; the floor holds at 10 degrees, not at 44.
+  Label_volume_3 flat(8, 8, 1, std::vector<std::uint32_t>(64, 0));
+  flat.set_physical_size(8, 8, 5);
+  Skeleton_3<K> anisotropic;
+  const auto flat_report = phasemesh::mesh_volume_3(anisotropic, flat);
+  CHECK(!flat_report.aligned);
+  CHECK(flat_report.statistics.min_dihedral_deg >= 10);
+  CHECK(flat_report.statistics.min_dihedral_deg < 44);
+  refused([&] { phasemesh::mesh_volume_3(s, flat, np::min_dihedral(44.0)); });
+}
+
+TEMPLATE_TEST_CASE("mesh_volume_3 on random volumes: valid, on target, above the floor", "[mesh3][random3]",
+                   PHASEMESH_TEST_KERNELS) {
+  using K = TestType;
+  constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
+  std::size_t cases = sanitized_build ? 10 : exact ? 20 : 100;
+  if (const char* n = std::getenv("PHASEMESH_LONG_TESTS")) cases = std::max<std::size_t>(1, std::size_t(std::atol(n)) / 10);
+  for (std::size_t c = 0; c < cases; ++c) {
+    INFO("case " << c);
+    std::mt19937 random(unsigned(5000 + c));
+    auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(random); };
+    const std::size_t nx = std::size_t(uniform(1, 12)), ny = std::size_t(uniform(1, 12)), nz = std::size_t(uniform(1, 12));
+    const int categories = uniform(1, 4);
+    std::vector<std::uint32_t> voxels(nx * ny * nz);
+    for (auto& v : voxels) v = std::uint32_t(uniform(0, 5) < 4 ? 0 : uniform(0, categories - 1));
+    Label_volume_3 volume(nx, ny, nz, voxels);
+    // near-cubic voxels (the angle floor depends on their aspect)
+    volume.set_physical_size(double(nx) * (1 + 0.1 * uniform(0, 3)), double(ny), double(nz) * (1 + 0.1 * uniform(0, 3)));
+    const phasemesh::Voxel_runs_3 runs(volume);
+    const double target = std::vector<double>{0.8, 0.9, 0.95, 0.98, 1.0}[std::size_t(uniform(0, 4))];
+    Skeleton_3<K> s;
+    if (uniform(0, 1)) phasemesh::mesh_volume_3(s, runs, np::homogeneity(target).max_size(double(uniform(2, 12))));
+    else phasemesh::mesh_volume_3(s, runs, np::homogeneity(target));
+    check_volume_mesh(s, runs, target - 1e-12, 10.0);
+    CHECK(phasemesh::skeleton_statistics_3(s).homogeneity_index >= target - 1e-12);
+  }
 }

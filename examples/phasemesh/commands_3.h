@@ -1,5 +1,5 @@
-// examples/phasemesh/commands_3.h -- the tool's 3D subcommands: auto3d,
-// grid3d, refine3d, snap-refine3d, the node movers, rationalize3d and stats3d
+// examples/phasemesh/commands_3.h -- the tool's 3D subcommands: mesh3d,
+// auto3d, grid3d, refine3d, snap-refine3d, the node movers, rationalize3d and stats3d
 // (doc/method_3.md). The conventions of the 2D ones:
 // -o may repeat (.json, .vtu, .msh, .inp), one JSON summary line on success,
 // a one-line reason and status 1 (2 for bad options) on failure, all outputs
@@ -18,6 +18,7 @@
 #include <phasemesh/io/fe_mesh_3.h>
 #include <phasemesh/io/read_volume_3.h>
 #include <phasemesh/io/skeleton_3_json.h>
+#include <phasemesh/mesh_volume_3.h>
 #include <phasemesh/rationalize_3.h>
 #include <phasemesh/refine_3.h>
 #include <phasemesh/skeleton_statistics_3.h>
@@ -177,6 +178,14 @@ struct Grid3d_command {
     std::cout << summary_3(s, seconds).dump() << std::endl;
   }
 };
+
+/// The Length_unit_3 named by --units.
+inline phasemesh::Length_unit_3 length_unit_of(const std::string& units) {
+  if (units == "voxel") return phasemesh::Length_unit_3::voxel;
+  if (units == "physical") return phasemesh::Length_unit_3::physical;
+  if (units == "fractional") return phasemesh::Length_unit_3::fractional;
+  throw phasemesh::Invalid_parameter("unknown --units '" + units + "': use voxel, physical or fractional");
+}
 
 /// --criterion unconditional | min-volume:T:UNIT | min-length:T:UNIT | min-area:T:UNIT
 inline phasemesh::Refinement_criterion_3 criterion_of(const std::string& text) {
@@ -463,11 +472,7 @@ struct Auto3d_command {
   }
 
   void run() {
-    phasemesh::Length_unit_3 u;
-    if (units == "voxel") u = phasemesh::Length_unit_3::voxel;
-    else if (units == "physical") u = phasemesh::Length_unit_3::physical;
-    else if (units == "fractional") u = phasemesh::Length_unit_3::fractional;
-    else throw phasemesh::Invalid_parameter("unknown --units '" + units + "': use voxel, physical or fractional");
+    const phasemesh::Length_unit_3 u = length_unit_of(units);
     if (arrangement != "moderate" && arrangement != "middling")
       throw phasemesh::Invalid_parameter("unknown --arrangement '" + arrangement + "': use moderate or middling");
     steps.arrangement = arrangement == "middling" ? phasemesh::Arrangement::middling : phasemesh::Arrangement::moderate;
@@ -489,6 +494,58 @@ struct Auto3d_command {
     // seconds: the steps alone (the progress lines' measurements excluded)
     const double seconds = show ? phasemesh::auto_skeleton_3(s, runs, parameters.visitor(std::ref(visitor))).seconds
                                 : phasemesh::auto_skeleton_3(s, runs, parameters).seconds;
+    phasemesh::Skeleton_3_file_info info;
+    info.microstructure = microstructure_of(v);
+    outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, s, &info, v); });
+    std::cout << summary_3(s, seconds).dump() << std::endl;
+  }
+};
+
+/// Prints a line per grid mesh_volume_3 tries, and its progress, on stderr.
+struct Mesh3d_progress_visitor : phasemesh::Modifier_visitor {
+  std::size_t grid = 0;
+  void started(const char*) { std::fprintf(stderr, "phasemesh: mesh3d grid %zu\n", ++grid); }
+  void progress(const char*, std::size_t tetrahedra, std::size_t) {
+    std::fprintf(stderr, "phasemesh: mesh3d grid %zu  %zu tetrahedra\n", grid, tetrahedra);
+  }
+};
+
+/// mesh3d: the volume mesh (phasemesh/mesh_volume_3.h).
+struct Mesh3d_command {
+  Volume_options volume;
+  Outputs outputs{{"json", "vtu", "msh", "inp", "png"}};
+  double homogeneity = 0.98, min_dihedral = 10;
+  std::optional<double> max_size;
+  std::string units = "voxel", progress = "auto";
+
+  void add_to(CLI::App& app) {
+    auto* c = app.add_subcommand("mesh3d", "a tetrahedral mesh of the volume at a homogeneity target with few "
+                                           "tetrahedra and no dihedral angle below a floor (Kuhn cubes refined by "
+                                           "bisection)");
+    volume.add_to(*c, true);
+    c->add_option("--homogeneity", homogeneity, "the volume-weighted homogeneity index to reach, in (0, 1] (default 0.98)");
+    c->add_option("--min-dihedral", min_dihedral, "the smallest dihedral angle allowed, degrees in [0, 45] (default 10)");
+    c->add_option("--max-size", max_size, "the longest tetrahedron edge, in --units (default: no bound)");
+    c->add_option("--units", units, "units of --max-size: voxel (default), physical or fractional");
+    c->add_option("--progress", progress, "progress lines on stderr: auto (when stderr is a terminal), yes or no");
+    outputs.add_to(*c);
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    const phasemesh::Length_unit_3 u = length_unit_of(units);
+    const bool show = shows_progress(progress);
+    outputs.check(volume.paths);
+    const phasemesh::Label_volume_3 v = volume.read();
+    namespace np = phasemesh::parameters;
+    const auto parameters = np::homogeneity(homogeneity)
+                                .min_dihedral(min_dihedral)
+                                .max_size(max_size ? *max_size : std::numeric_limits<double>::infinity())
+                                .units(u);
+    Skeleton3 s;
+    Mesh3d_progress_visitor visitor;
+    const double seconds = show ? phasemesh::mesh_volume_3(s, v, parameters.visitor(std::ref(visitor))).seconds
+                                : phasemesh::mesh_volume_3(s, v, parameters).seconds;
     phasemesh::Skeleton_3_file_info info;
     info.microstructure = microstructure_of(v);
     outputs.write([&](const std::string& e, std::ostream& out) { write_skeleton_3(e, out, s, &info, v); });

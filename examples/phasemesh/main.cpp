@@ -716,6 +716,8 @@ int main(int argc, char** argv) {
   rationalize3d.add_to(app);
   Auto3d_command auto3d;
   auto3d.add_to(app);
+  Mesh3d_command mesh3d;
+  mesh3d.add_to(app);
   Stats3d_command stats3d;
   stats3d.add_to(app);
   signals::install();

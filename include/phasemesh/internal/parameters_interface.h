@@ -61,6 +61,9 @@ PHASEMESH_add_named_parameter(min_angle_t, min_angle, min_angle)
 PHASEMESH_add_named_parameter(max_size_t, max_size, max_size)
 PHASEMESH_add_named_parameter(quads_t, quads, quads)
 
+// The volume mesh (phasemesh/mesh_volume_3.h); homogeneity, max_size and units as above
+PHASEMESH_add_named_parameter(min_dihedral_t, min_dihedral, min_dihedral)
+
 // The Mesh_2 baseline (phasemesh/mesh_2_baseline.h); max_size and units as above
 PHASEMESH_add_named_parameter(shape_bound_t, shape_bound, shape_bound)
 PHASEMESH_add_named_parameter(simplification_tolerance_t, simplification_tolerance, simplification_tolerance)
