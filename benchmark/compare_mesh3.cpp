@@ -1,9 +1,10 @@
-// benchmark/compare_mesh3.cpp -- phasemesh's 3D meshes against CGAL Mesh_3
+// benchmark/compare_mesh3.cpp -- phasemesh's 3D meshes (auto3d, mesh3d) against CGAL Mesh_3
 // meshing the same labelled volume (the peer a CGAL user would pick:
 // Labeled_mesh_domain_3::create_labeled_image_mesh_domain + make_mesh_3, with
 // its default perturbation and sliver exudation).
 //
 //   compare_mesh3 auto3d VOLUME [MAXSCALE MINSCALE]
+//   compare_mesh3 mesh3d VOLUME HOMOGENEITY
 //   compare_mesh3 mesh3 VOLUME FACET_SIZE FACET_DISTANCE CELL_SIZE
 //
 // VOLUME is anything read_label_volume_3 reads (its categories as they are;
@@ -29,6 +30,7 @@
 #include <phasemesh/category_volumes_3.h>
 #include <phasemesh/energy_3.h>
 #include <phasemesh/io/read_volume_3.h>
+#include <phasemesh/mesh_volume_3.h>
 #include <phasemesh/skeleton_statistics_3.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -94,18 +96,30 @@ nlohmann::ordered_json measure(const std::vector<std::array<Point, 4>>& tetrahed
   return j;
 }
 
+/// measure() of a phasemesh skeleton, with the meshing's seconds.
+nlohmann::ordered_json measure_skeleton(const phasemesh::Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& runs,
+                                        double seconds) {
+  std::vector<std::array<K::Point_3, 4>> tetrahedra;
+  for (const auto& t : s.elements()) tetrahedra.push_back({s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3])});
+  nlohmann::ordered_json j = measure(tetrahedra, runs);
+  j["seconds"] = seconds;
+  return j;
+}
+
 nlohmann::ordered_json run_auto3d(const phasemesh::Voxel_runs_3& runs, int argc, char** argv) {
   namespace np = phasemesh::parameters;
   phasemesh::Skeleton_3<K> s;
   const auto start = Clock::now();
   if (argc > 4) phasemesh::auto_skeleton_3(s, runs, np::maxscale(std::stod(argv[3])).minscale(std::stod(argv[4])));
   else phasemesh::auto_skeleton_3(s, runs);
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  std::vector<std::array<K::Point_3, 4>> tetrahedra;
-  for (const auto& t : s.elements()) tetrahedra.push_back({s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3])});
-  nlohmann::ordered_json j = measure(tetrahedra, runs);
-  j["seconds"] = seconds;
-  return j;
+  return measure_skeleton(s, runs, std::chrono::duration<double>(Clock::now() - start).count());
+}
+
+nlohmann::ordered_json run_mesh3d(const phasemesh::Voxel_runs_3& runs, double homogeneity) {
+  phasemesh::Skeleton_3<K> s;
+  const auto start = Clock::now();
+  phasemesh::mesh_volume_3(s, runs, phasemesh::parameters::homogeneity(homogeneity));
+  return measure_skeleton(s, runs, std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 nlohmann::ordered_json run_mesh3(const phasemesh::Label_volume_3& volume, const phasemesh::Voxel_runs_3& runs,
@@ -154,14 +168,15 @@ nlohmann::ordered_json run_mesh3(const phasemesh::Label_volume_3& volume, const 
 } // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3 || (std::strcmp(argv[1], "auto3d") != 0 && std::strcmp(argv[1], "mesh3") != 0) ||
-      (std::strcmp(argv[1], "mesh3") == 0 && argc != 6)) {
+  const std::string method = argc > 1 ? argv[1] : "";
+  if (argc < 3 || (method != "auto3d" && method != "mesh3d" && method != "mesh3") ||
+      (method == "mesh3" && argc != 6) || (method == "mesh3d" && argc != 4)) {
     std::fprintf(stderr, "usage: compare_mesh3 auto3d VOLUME [MAXSCALE MINSCALE]\n"
+                         "       compare_mesh3 mesh3d VOLUME HOMOGENEITY\n"
                          "       compare_mesh3 mesh3 VOLUME FACET_SIZE FACET_DISTANCE CELL_SIZE\n");
     return 2;
   }
   try {
-    const std::string method = argv[1];
     const phasemesh::Label_volume_3 volume = phasemesh::read_label_volume_3(std::vector<std::string>{argv[2]});
     const phasemesh::Voxel_runs_3 runs(volume);
     nlohmann::ordered_json row;
@@ -169,9 +184,9 @@ int main(int argc, char** argv) {
     row["volume"] = argv[2];
     row["parameters"] = std::vector<std::string>(argv + 3, argv + argc);
     const nlohmann::ordered_json result =
-        method == "auto3d"
-            ? run_auto3d(runs, argc, argv)
-            : run_mesh3(volume, runs, std::stod(argv[3]), std::stod(argv[4]), std::stod(argv[5]));
+        method == "auto3d"   ? run_auto3d(runs, argc, argv)
+        : method == "mesh3d" ? run_mesh3d(runs, std::stod(argv[3]))
+                             : run_mesh3(volume, runs, std::stod(argv[3]), std::stod(argv[4]), std::stod(argv[5]));
     for (const auto& [key, value] : result.items()) row[key] = value;
     row["peak_mib"] = peak_mib();
     std::cout << row.dump() << std::endl;

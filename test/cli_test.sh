@@ -675,13 +675,21 @@ out=$("$tool" mesh3d "$v3" -o "$work/m3d.json" -o "$work/m3d.vtu" -o "$work/m3d.
 if [ $? -eq 0 ] && [ ! -s "$work/err" ] && "$python" - "$out" <<'PY'
 import json, sys
 s = json.loads(sys.argv[1])
-assert s["tetrahedra"] == 14738 and s["illegal"] == 0, s
+assert s["tetrahedra"] == 12894 and s["illegal"] == 0, s
 assert s["homogeneity_index"] >= 0.98 and s["min_dihedral_deg"] >= 10, s
 PY
 then ok; else bad "mesh3d: $out $(cat "$work/err")"; fi
-if "$python" "$testdir/check_mesh_files.py" "$work/m3d.vtu" 2979 tetra=14738 && \
-   "$python" "$testdir/check_mesh_files.py" "$work/m3d.inp" 2979 tetra=14738 && \
-   "$python" "$testdir/check_mesh_files.py" "$work/m3d.msh" 2979 tetra=14738 triangle=1262; then ok; else bad "mesh3d output"; fi
+if "$python" "$testdir/check_mesh_files.py" "$work/m3d.vtu" 2611 tetra=12894 && \
+   "$python" "$testdir/check_mesh_files.py" "$work/m3d.inp" 2611 tetra=12894 && \
+   "$python" "$testdir/check_mesh_files.py" "$work/m3d.msh" 2611 tetra=12894 triangle=1100; then ok; else bad "mesh3d output"; fi
+out=$("$tool" mesh3d "$v3" --no-moves -o "$work/m3n.json")
+if [ $? -eq 0 ] && "$python" - "$out" <<'PY'
+import json, sys
+s = json.loads(sys.argv[1])
+assert s["tetrahedra"] == 14738 and s["homogeneity_index"] >= 0.98, s
+assert s["min_dihedral_deg"] >= 45 - 1e-9 and s["max_dihedral_deg"] <= 120 + 1e-9, s
+PY
+then ok; else bad "mesh3d --no-moves: $out"; fi
 # rationalize3d on the bad skeleton of OOF3D's rationalize test.
 out=$("$tool" rationalize3d --volume "$data/oof3d/categories_5color_6070737caf.json" --skeleton "$ref3/bad.skel.json" \
       --alpha 0.3 --float-positions -o "$work/rat3.json" 2>"$work/err")

@@ -13,7 +13,7 @@ python=/usr/bin/python3
 import json, sys, meshio
 work, log = sys.argv[1], open(sys.argv[2]).read().splitlines()
 summaries = [json.loads(l) for l in log if l.startswith("{")]
-assert len(summaries) == 4, summaries
+assert len(summaries) == 5, summaries
 mesh = summaries[0]
 assert mesh["homogeneity_index"] >= 0.99 and mesh["min_angle_deg"] >= 20 and mesh["max_angle_deg"] <= 150, mesh
 for name, s in zip(("ellipses484_mesh", "ellipses484", "small"), summaries):
@@ -26,12 +26,13 @@ for name, s in zip(("ellipses484_mesh", "ellipses484", "small"), summaries):
                 counts[b.type] = counts.get(b.type, 0) + len(b.data)
         assert len(m.points) == s["nodes"] and counts == {"triangle": s["triangles"], "quad": s["quads"]}, (name, ext)
 assert abs(summaries[2]["elements"] - 329) <= 0.15 * 329, summaries[2]
-volume = summaries[3]
-assert volume["illegal"] == 0 and volume["homogeneity_index"] >= 0.95, volume
-for ext in ("vtu", "msh", "inp"):
-    m = meshio.read("%s/5color.%s" % (work, ext))
-    tetra = sum(len(b.data) for b in m.cells if b.type == "tetra")
-    assert len(m.points) == volume["nodes"] and tetra == volume["tetrahedra"], ext
+assert summaries[3]["homogeneity_index"] >= 0.98 and summaries[3]["min_dihedral_deg"] >= 10, summaries[3]
+for name, volume in (("5color_mesh", summaries[3]), ("5color", summaries[4])):
+    assert volume["illegal"] == 0 and volume["homogeneity_index"] >= 0.95, volume
+    for ext in ("vtu", "msh", "inp"):
+        m = meshio.read("%s/%s.%s" % (work, name, ext))
+        tetra = sum(len(b.data) for b in m.cells if b.type == "tetra")
+        assert len(m.points) == volume["nodes"] and tetra == volume["tetrahedra"], (name, ext)
 PY
 for f in "$work"/*.json; do "$python" -c "import json,sys; json.load(open(sys.argv[1]))" "$f"; done
 for f in "$work"/*.svg; do "$python" -c "import sys,xml.dom.minidom as m; m.parse(sys.argv[1])" "$f"; done

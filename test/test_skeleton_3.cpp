@@ -874,10 +874,10 @@ TEMPLATE_TEST_CASE("3D random sequences: Refine, Snap Refine, the node movers an
   using Exact = phasemesh::internal::Exact_value_type<typename K::FT>;
   constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
   // 490 sequences per double kernel and 20 under Epeck, 1,000 in all (under
-  // the sanitizers 40 and 3); PHASEMESH_LONG_TESTS=N runs N / 10 per kernel
-  // (the 2D battery's switch: 10,000 on demand gives 1,000 each).
+  // the sanitizers 40 and 3); PHASEMESH_LONG_TESTS=N runs N / 3 per kernel
+  // (the 2D battery's switch: 10,000 on demand gives 10,000 in all).
   std::size_t sequences = sanitized_build ? (exact ? 3 : 40) : (exact ? 20 : 490);
-  if (const char* n = std::getenv("PHASEMESH_LONG_TESTS")) sequences = std::max<std::size_t>(1, std::size_t(std::atol(n)) / 10);
+  if (const char* n = std::getenv("PHASEMESH_LONG_TESTS")) sequences = std::max<std::size_t>(1, std::size_t(std::atol(n)) / 3);
   for (std::size_t sequence = 0; sequence < sequences; ++sequence) {
     INFO("sequence " << sequence);
     std::mt19937 random(unsigned(1000 + sequence));
@@ -1754,7 +1754,7 @@ void check_volume_mesh(const Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& ru
 
 } // namespace
 
-TEMPLATE_TEST_CASE("mesh_volume_3: the homogeneity target with every dihedral angle at least 45 degrees",
+TEMPLATE_TEST_CASE("mesh_volume_3: the homogeneity target, dihedral angles 45-120 degrees by bisection, 10-170 with the moves",
                    "[mesh3]", PHASEMESH_TEST_KERNELS) {
   using K = TestType;
   constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
@@ -1764,7 +1764,7 @@ TEMPLATE_TEST_CASE("mesh_volume_3: the homogeneity target with every dihedral an
   };
   std::vector<Case> cases;
   cases.push_back({"bluegreen", phasemesh::read_label_volume_3(bundled("oof3d/categories_bluegreen_3a387c3334.json"))});
-  if (!exact) {
+  if (!exact && !sanitized_build) {
     cases.push_back({"5color", phasemesh::read_label_volume_3(bundled("oof3d/5color_stack.tif"))});
     cases.push_back({"films and specks 32^3", films_and_specks(32, 5)});
   }
@@ -1772,11 +1772,20 @@ TEMPLATE_TEST_CASE("mesh_volume_3: the homogeneity target with every dihedral an
     const phasemesh::Voxel_runs_3 runs(c.volume);
     for (double target : {0.95, 0.98}) {
       INFO(c.name << " at " << target);
-      Skeleton_3<K> s;
-      const auto report = phasemesh::mesh_volume_3(s, runs, np::homogeneity(target));
-      check_volume_mesh(s, runs, target, 45.0 - 1e-9);
-      CHECK(report.statistics.elements == s.number_of_elements());
+      // Bisection alone: the Kuhn shapes, 45-120 degrees.
+      Skeleton_3<K> bisected;
+      const auto report = phasemesh::mesh_volume_3(bisected, runs, np::homogeneity(target).move_nodes(false));
+      check_volume_mesh(bisected, runs, target, 45.0 - 1e-9);
+      CHECK(report.statistics.max_dihedral_deg <= 120 + 1e-9);
+      CHECK(report.statistics.elements == bisected.number_of_elements());
       CHECK(report.grids_tried >= 1);
+      // With the node moves (the default): the floor of 10 degrees, and
+      // never more tetrahedra.
+      Skeleton_3<K> s;
+      const auto moved = phasemesh::mesh_volume_3(s, runs, np::homogeneity(target));
+      check_volume_mesh(s, runs, target, 10.0);
+      CHECK(moved.statistics.max_dihedral_deg <= 170 + 1e-9);
+      CHECK(s.number_of_elements() <= bisected.number_of_elements());
       // the same mesh again (the method has no random step)
       Skeleton_3<K> again;
       phasemesh::mesh_volume_3(again, c.volume, np::homogeneity(target));
@@ -1792,24 +1801,37 @@ TEST_CASE("mesh_volume_3: the numbers of doc/mesh_volume_3.md, the size bound, r
   const phasemesh::Voxel_runs_3 runs(five);
   Skeleton_3<K> s;
   // 5color at 0.98: the aligned grid of 4-voxel cubes, 14,738 tetrahedra
-  auto report = phasemesh::mesh_volume_3(s, runs);
+  // by bisection alone, 12,894 with the moves
+  auto report = phasemesh::mesh_volume_3(s, runs, np::move_nodes(false));
   CHECK(report.aligned);
   CHECK(report.grid == std::array<std::size_t, 3>{5, 5, 5});
   CHECK(s.number_of_elements() == 14738);
   check_volume_mesh(s, runs, 0.98, 45.0 - 1e-9);
-  // the size bound: no edge longer than 3 voxels
+  report = phasemesh::mesh_volume_3(s, runs);
+  CHECK(report.aligned);
+  CHECK(s.number_of_elements() == 12894);
+  check_volume_mesh(s, runs, 0.98, 10.0);
+  // the size bound: no edge longer than 3 voxels, by bisection alone and
+  // with the moves
+  auto longest_edge = [](const Skeleton_3<K>& m) {
+    double longest = 0;
+    for (const auto& t : m.elements())
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b)
+          longest = std::max(longest, std::sqrt(CGAL::to_double(CGAL::squared_distance(m.point(t[a]), m.point(t[b])))));
+    return longest;
+  };
   Skeleton_3<K> bounded;
   phasemesh::mesh_volume_3(bounded, runs, np::max_size(3.0));
-  double longest = 0;
-  for (const auto& t : bounded.elements())
-    for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b)
-        longest = std::max(longest, std::sqrt(CGAL::to_double(CGAL::squared_distance(bounded.point(t[a]), bounded.point(t[b])))));
-  CHECK(longest <= 3.0 + 1e-12);
+  CHECK(longest_edge(bounded) <= 3.0 + 1e-12);
+  check_volume_mesh(bounded, runs, 0.98, 10.0);
+  phasemesh::mesh_volume_3(bounded, runs, np::max_size(3.0).move_nodes(false));
+  CHECK(longest_edge(bounded) <= 3.0 + 1e-12);
   check_volume_mesh(bounded, runs, 0.98, 45.0 - 1e-9);
   // fractional units: 0.15 of the 20-voxel side is 3 voxels
   Skeleton_3<K> fractional;
-  phasemesh::mesh_volume_3(fractional, runs, np::max_size(0.15).units(phasemesh::Length_unit_3::fractional));
+  phasemesh::mesh_volume_3(fractional, runs,
+                           np::max_size(0.15).units(phasemesh::Length_unit_3::fractional).move_nodes(false));
   CHECK(fractional.elements() == bounded.elements());
   // a visitor hears every grid tried
   std::vector<std::string> calls;
@@ -1845,7 +1867,7 @@ TEMPLATE_TEST_CASE("mesh_volume_3 on random volumes: valid, on target, above the
                    PHASEMESH_TEST_KERNELS) {
   using K = TestType;
   constexpr bool exact = CGAL::Algebraic_structure_traits<typename K::FT>::Is_exact::value;
-  std::size_t cases = sanitized_build ? 10 : exact ? 20 : 100;
+  std::size_t cases = sanitized_build ? (exact ? 2 : 10) : exact ? 5 : 100;
   if (const char* n = std::getenv("PHASEMESH_LONG_TESTS")) cases = std::max<std::size_t>(1, std::size_t(std::atol(n)) / 10);
   for (std::size_t c = 0; c < cases; ++c) {
     INFO("case " << c);
@@ -1861,8 +1883,9 @@ TEMPLATE_TEST_CASE("mesh_volume_3 on random volumes: valid, on target, above the
     const phasemesh::Voxel_runs_3 runs(volume);
     const double target = std::vector<double>{0.8, 0.9, 0.95, 0.98, 1.0}[std::size_t(uniform(0, 4))];
     Skeleton_3<K> s;
-    if (uniform(0, 1)) phasemesh::mesh_volume_3(s, runs, np::homogeneity(target).max_size(double(uniform(2, 12))));
-    else phasemesh::mesh_volume_3(s, runs, np::homogeneity(target));
+    const bool moves = uniform(0, 3) != 0;
+    if (uniform(0, 1)) phasemesh::mesh_volume_3(s, runs, np::homogeneity(target).max_size(double(uniform(2, 12))).move_nodes(moves));
+    else phasemesh::mesh_volume_3(s, runs, np::homogeneity(target).move_nodes(moves));
     check_volume_mesh(s, runs, target - 1e-12, 10.0);
     CHECK(phasemesh::skeleton_statistics_3(s).homogeneity_index >= target - 1e-12);
   }

@@ -517,6 +517,7 @@ struct Mesh3d_command {
   double homogeneity = 0.98, min_dihedral = 10;
   std::optional<double> max_size;
   std::string units = "voxel", progress = "auto";
+  bool no_moves = false;
 
   void add_to(CLI::App& app) {
     auto* c = app.add_subcommand("mesh3d", "a tetrahedral mesh of the volume at a homogeneity target with few "
@@ -527,6 +528,8 @@ struct Mesh3d_command {
     c->add_option("--min-dihedral", min_dihedral, "the smallest dihedral angle allowed, degrees in [0, 45] (default 10)");
     c->add_option("--max-size", max_size, "the longest tetrahedron edge, in --units (default: no bound)");
     c->add_option("--units", units, "units of --max-size: voxel (default), physical or fractional");
+    c->add_flag("--no-moves", no_moves,
+                "bisection alone, no node moves: dihedral angles 45-120 degrees on cubic voxels, more tetrahedra");
     c->add_option("--progress", progress, "progress lines on stderr: auto (when stderr is a terminal), yes or no");
     outputs.add_to(*c);
     c->callback([this] { run(); });
@@ -541,7 +544,8 @@ struct Mesh3d_command {
     const auto parameters = np::homogeneity(homogeneity)
                                 .min_dihedral(min_dihedral)
                                 .max_size(max_size ? *max_size : std::numeric_limits<double>::infinity())
-                                .units(u);
+                                .units(u)
+                                .move_nodes(!no_moves);
     Skeleton3 s;
     Mesh3d_progress_visitor visitor;
     const double seconds = show ? phasemesh::mesh_volume_3(s, v, parameters.visitor(std::ref(visitor))).seconds

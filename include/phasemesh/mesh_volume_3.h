@@ -23,6 +23,15 @@
 //    Bisection makes only three shapes of tetrahedra from a Kuhn cube
 //    (dihedral angles 45-120 degrees on cubic cells, in proportion on
 //    others), so no sliver can appear.
+// 3. With move_nodes (the default), the bisection first stops at an index
+//    whose deficit 1 - index is 8 times the target's, then 6, 4, 3, 2,
+//    1.75, 1.5, 1.3, 1.15 and 1 times; at each, the nodes of heterogeneous
+//    tetrahedra move onto the transition points of their segments where
+//    that raises sum V H and keeps every dihedral angle of their
+//    tetrahedra within [min_dihedral, 180 - min_dihedral] and no edge
+//    longer than max_size (internal/volume_mesh_moves_3.h, two passes); the
+//    first mesh that reaches the target is the grid's (the bisection is one
+//    sequence, so it has the fewest tetrahedra of the list).
 // H is measured exactly (phasemesh/category_volumes_3.h). Every element's
 // homogeneity, category and shape energy are written; the box's named
 // boundaries are named (as make_grid_skeleton_3's).
@@ -35,6 +44,8 @@
 //   made too flat by anisotropic voxels or a flat box) is refused;
 // - max_size: double > 0, in `units`: the longest edge of any tetrahedron at
 //   most this; default: no bound but the box's shortest side for the boxes;
+// - move_nodes: bool, default true (step 3); false keeps the bisection's
+//   shapes (45-120 degrees on cubic voxels) at the price of more tetrahedra;
 // - units: Length_unit_3::voxel (default: the smallest voxel edge), physical
 //   or fractional (of the box's longest side), for max_size;
 // - visitor: a Modifier_visitor (phasemesh/modifier_visitor.h): started,
@@ -56,6 +67,7 @@
 #include <phasemesh/grid_skeleton_3.h>
 #include <phasemesh/internal/kuhn_bisection_3.h>
 #include <phasemesh/internal/named_parameter_check.h>
+#include <phasemesh/internal/volume_mesh_moves_3.h>
 #include <phasemesh/modifier_visitor.h>
 #include <phasemesh/named_function_parameters.h>
 #include <phasemesh/refine_3.h>
@@ -95,7 +107,7 @@ struct Mesh_volume_3_report {
 namespace internal {
 
 struct Mesh_volume_3_reads : Reads<internal_np::homogeneity_t, internal_np::min_dihedral_t, internal_np::max_size_t,
-                                   internal_np::units_t, CGAL::internal_np::visitor_t> {};
+                                   internal_np::units_t, internal_np::move_nodes_t, CGAL::internal_np::visitor_t> {};
 
 /// The grids mesh_volume_3 tries, for a longest box edge of `box_edge`
 /// physical units: the aligned one (if any) and the coarse one.
@@ -144,6 +156,7 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
   const double max_size =
       choose_parameter(get_parameter(np, internal_np::max_size), std::numeric_limits<double>::infinity());
   const Length_unit_3 units = choose_parameter(get_parameter(np, internal_np::units), Length_unit_3::voxel);
+  const bool move_nodes = choose_parameter(get_parameter(np, internal_np::move_nodes), true);
   static_assert(std::is_same<std::decay_t<decltype(units)>, Length_unit_3>::value,
                 "mesh_volume_3's units are a Length_unit_3");
   auto visitor = choose_parameter(get_parameter(np, CGAL::internal_np::visitor), Modifier_visitor());
@@ -163,7 +176,8 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
                       : units == Length_unit_3::physical ? 1.0
                                                          : std::max({size[0], size[1], size[2]});
   // A Kuhn box's longest edge is its diagonal: the boxes' edges at most max_size / sqrt(3).
-  const double box_edge = max_size * unit / std::sqrt(3.0);
+  const double max_edge = max_size * unit; // physical
+  const double box_edge = max_edge / std::sqrt(3.0);
   if (box_edge < smallest_voxel / 8)
     throw Invalid_parameter("mesh_volume_3: max_size must allow edges of at least 1/8 voxel (sqrt(3)/8 voxel in "
                             "these units: " + std::to_string(std::sqrt(3.0) / 8 * smallest_voxel / unit) + ")");
@@ -181,25 +195,42 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
     ++report.grids_tried;
     v.started("mesh_volume_3");
     internal::Kuhn_bisection_3<K> mesher(runs, cubes);
-    const double goal = goal_index * mesher.box_volume();
     auto progress = [&](std::size_t n) { v.progress("mesh_volume_3", n, 0); };
     // A grid that needs more tetrahedra than the best so far is given up.
     const std::size_t give_up = best ? best->number_of_elements() : std::numeric_limits<std::size_t>::max();
+    // With node moves: bisect to a lower index first (the deficit 1 - index
+    // `factor` times the target's), move the nodes, and stop if that reaches
+    // the target; else bisect further. The bisection is one sequence, so
+    // the first factor that reaches the target has the fewest tetrahedra of
+    // the list; at factor 1 the bisection alone reaches it (moves never
+    // lower the index).
+    const std::vector<double> factors =
+        move_nodes ? std::vector<double>{8, 6, 4, 3, 2, 1.75, 1.5, 1.3, 1.15, 1} : std::vector<double>{1};
+    std::optional<Skeleton_3<K>> found;
     bool kept = true;
-    for (int round = 0; round < 3 && kept; ++round) {
-      // Aim a hair above the goal: the running sum drifts by round-off.
-      kept = mesher.refine(goal * (1 + 1e-12) + 1e-300, min_edge, max_volume_mesh_elements, give_up, progress);
-      if (mesher.recompute_weighted() >= goal) break;
+    for (double factor : factors) {
+      const double step_goal = std::max(0.0, 1 - (1 - goal_index) * factor) * mesher.box_volume();
+      for (int round = 0; round < 3 && kept; ++round) {
+        // Aim a hair above the goal: the running sum drifts by round-off.
+        kept = mesher.refine(step_goal * (1 + 1e-12) + 1e-300, min_edge, max_volume_mesh_elements, give_up, progress);
+        if (mesher.recompute_weighted() >= step_goal) break;
+      }
+      if (!kept) break;
+      Skeleton_3<K> s = mesher.skeleton();
+      if (move_nodes) internal::move_volume_mesh_nodes(s, runs, std::max(min_dihedral, 1e-9), max_edge, 2);
+      const double index = skeleton_statistics_3(s).homogeneity_index;
+      best_index = std::max(best_index, index);
+      // The index's sum has the round-off of the volumes (1 - 1e-16 for a
+      // mesh of elements all of H = 1): within the tolerance is reached.
+      if (index >= goal_index - volume_homogeneity_tolerance) {
+        found = std::move(s);
+        break;
+      }
     }
     v.finished("mesh_volume_3");
-    if (!kept) continue;
-    const double index = mesher.weighted_homogeneity() / mesher.box_volume();
-    best_index = std::max(best_index, index);
-    // The index's sum has the round-off of the volumes (1 - 1e-16 for a mesh
-    // of elements all of H = 1): within the tolerance is reached.
-    if (index < goal_index - volume_homogeneity_tolerance) continue;
-    if (best && mesher.number_of_elements() >= best->number_of_elements()) continue;
-    Skeleton_3<K> s = mesher.skeleton();
+    if (!kept || !found) continue;
+    if (best && found->number_of_elements() >= best->number_of_elements()) continue;
+    Skeleton_3<K> s = std::move(*found);
     const Skeleton_statistics_3 statistics = skeleton_statistics_3(s);
     if (statistics.min_dihedral_deg < min_dihedral) {
       failure = "its smallest dihedral angle would be " + std::to_string(statistics.min_dihedral_deg) +

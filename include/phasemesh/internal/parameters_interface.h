@@ -63,6 +63,7 @@ PHASEMESH_add_named_parameter(quads_t, quads, quads)
 
 // The volume mesh (phasemesh/mesh_volume_3.h); homogeneity, max_size and units as above
 PHASEMESH_add_named_parameter(min_dihedral_t, min_dihedral, min_dihedral)
+PHASEMESH_add_named_parameter(move_nodes_t, move_nodes, move_nodes)
 
 // The Mesh_2 baseline (phasemesh/mesh_2_baseline.h); max_size and units as above
 PHASEMESH_add_named_parameter(shape_bound_t, shape_bound, shape_bound)
