@@ -349,8 +349,9 @@ TEMPLATE_TEST_CASE("category volumes equal a voxel-by-voxel decomposition on ran
   volume.set_physical_size(18, 10, 4.5);
   const phasemesh::Voxel_runs_3 runs(volume);
   std::uniform_int_distribution<int> grid(0, 36); // coordinates on a 1/4-voxel lattice, some on voxel planes
-  auto coordinate = [&](double size) { return FT(grid(random)) * FT(size) / FT(36); };
+  std::uniform_int_distribution<int> wide(-9, 45); // the same, reaching a quarter beyond the box
   int tested = 0;
+  auto coordinate = [&](double size) { return FT(tested % 4 == 3 ? wide(random) : grid(random)) * FT(size) / FT(36); };
   while (tested < (exact ? 12 : 60)) {
     Point p[4];
     for (auto& q : p) q = Point(coordinate(18), coordinate(10), coordinate(4.5));
@@ -358,7 +359,8 @@ TEMPLATE_TEST_CASE("category volumes equal a voxel-by-voxel decomposition on ran
     ++tested;
     std::vector<std::pair<std::uint32_t, FT>> fast;
     phasemesh::category_volumes_3(runs, p[0], p[1], p[2], p[3], fast);
-    // The oracle: one box per voxel, each clipped in full (no short cut).
+    // The oracle: one box per voxel, each clipped in full (no short cut);
+    // only the voxels count, also for a tetrahedron reaching outside the box.
     std::vector<Exact> slow(3, Exact(0));
     for (std::size_t k = 0; k < 9; ++k)
       for (std::size_t j = 0; j < 10; ++j)

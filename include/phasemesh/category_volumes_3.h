@@ -20,6 +20,8 @@
 // categories' rows in T, and a tetrahedron off the phase boundaries costs
 // one pass over its rows. On the 128^3 benchmark volume this made
 // auto_skeleton_3 twelve times faster (43 s to 3.6 s) than clipping every run.
+// A tetrahedron reaching outside the box gets neither short cut (only the
+// voxels count there).
 //
 // A box inside T counts whole and a box beyond one of T's planes not at all
 // (exact tests on its corners). Otherwise T n B is computed exactly: its boundary is the part of T's four faces
@@ -381,12 +383,14 @@ void category_volumes_3(const Voxel_runs_3& runs, const Point& p0, const Point& 
   }
   long lo[3], hi[3];
   const long n[3] = {long(runs.width()), long(runs.height()), long(runs.depth())};
+  bool inside_box = true; // the short cuts below take T's volume as the voxels'
   for (int a = 0; a < 3; ++a) {
     FT mn = t[0].x[a], mx = t[0].x[a];
     for (int v = 1; v < 4; ++v) {
       if (t[v].x[a] < mn) mn = t[v].x[a];
       if (t[v].x[a] > mx) mx = t[v].x[a];
     }
+    inside_box = inside_box && mn >= FT(0) && mx <= FT(double(n[a]));
     lo[a] = std::max(0L, internal::floor_index(mn));
     hi[a] = std::min(n[a], internal::floor_index(mx) + 1); // rows [lo, hi)
     // A tetrahedron that ends exactly on a voxel plane does not enter the next row.
@@ -401,16 +405,17 @@ void category_volumes_3(const Voxel_runs_3& runs, const Point& p0, const Point& 
                       d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
                       d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0]);
   if (!(volume_6 > FT(0)) || lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) return;
-  if (const auto c = internal::uniform_category(runs, lo, hi)) {
+  if (const auto c = inside_box ? internal::uniform_category(runs, lo, hi) : std::nullopt) {
     // Every voxel the bounding box meets is of category *c: T's volume is
     // all of it, with no clipping.
     out.emplace_back(*c, Kernel_FT(volume_6 * physical));
     return;
   }
   // The background: the category with the most voxels in the bounding box.
-  // Its volume is T's less the others', so its runs need no clipping.
+  // Its volume is T's less the others', so its runs need no clipping (not
+  // for a T that reaches outside the box, where only the voxels count).
   std::vector<std::pair<std::uint32_t, long>> lengths;
-  for (long k = lo[2]; k < hi[2]; ++k)
+  for (long k = lo[2]; k < hi[2] && inside_box; ++k)
     for (long j = lo[1]; j < hi[1]; ++j) {
       const auto [first, last] = runs.row(std::size_t(j), std::size_t(k));
       for (const auto* r = first; r != last; ++r) {
@@ -422,9 +427,11 @@ void category_volumes_3(const Voxel_runs_3& runs, const Point& p0, const Point& 
         else l->second += end - begin;
       }
     }
-  const std::uint32_t background =
-      std::max_element(lengths.begin(), lengths.end(), [](const auto& a, const auto& b) { return a.second < b.second; })
-          ->first;
+  std::optional<std::uint32_t> background;
+  if (!lengths.empty())
+    background = std::max_element(lengths.begin(), lengths.end(),
+                                  [](const auto& a, const auto& b) { return a.second < b.second; })
+                     ->first;
   internal::Tetrahedron_box_clipper<FT> clipper(t);
   std::vector<std::pair<std::uint32_t, FT>> sums; // unsorted accumulation
   for (long k = lo[2]; k < hi[2]; ++k)
@@ -433,7 +440,7 @@ void category_volumes_3(const Voxel_runs_3& runs, const Point& p0, const Point& 
       for (const auto* r = first; r != last; ++r) {
         const long begin = long(r->begin);
         const long end = r + 1 != last ? long((r + 1)->begin) : n[0];
-        if (end <= lo[0] || begin >= hi[0] || r->category == background) continue;
+        if (end <= lo[0] || begin >= hi[0] || (background && r->category == *background)) continue;
         const FT box_lo[3] = {FT(double(std::max(begin, lo[0]))), FT(double(j)), FT(double(k))};
         const FT box_hi[3] = {FT(double(std::min(end, hi[0]))), FT(double(j + 1)), FT(double(k + 1))};
         const FT v = clipper.box_volume_6(box_lo, box_hi);
@@ -448,14 +455,16 @@ void category_volumes_3(const Voxel_runs_3& runs, const Point& p0, const Point& 
         if (!found) sums.emplace_back(r->category, v);
       }
     }
-  FT rest = volume_6;
-  for (const auto& s : sums) rest -= s.second;
-  // Exact under an exact number type; under doubles, a remainder within
-  // round-off of nothing is nothing (T then misses the background).
-  if constexpr (CGAL::Algebraic_structure_traits<FT>::Is_exact::value) {
-    if (rest > FT(0)) sums.emplace_back(background, rest);
-  } else {
-    if (rest > FT(1e-12) * volume_6) sums.emplace_back(background, rest);
+  if (background) {
+    FT rest = volume_6;
+    for (const auto& s : sums) rest -= s.second;
+    // Exact under an exact number type; under doubles, a remainder within
+    // round-off of nothing is nothing (T then misses the background).
+    if constexpr (CGAL::Algebraic_structure_traits<FT>::Is_exact::value) {
+      if (rest > FT(0)) sums.emplace_back(*background, rest);
+    } else {
+      if (rest > FT(1e-12) * volume_6) sums.emplace_back(*background, rest);
+    }
   }
   std::sort(sums.begin(), sums.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& s : sums) out.emplace_back(s.first, Kernel_FT(s.second * physical));
