@@ -1526,6 +1526,19 @@ struct Counting_auto_visitor : phasemesh::Auto_skeleton_visitor {
   }
 };
 
+/// Checks that every element's category, homogeneity (as measured afresh)
+/// and shape energy are written.
+template <class K>
+void check_element_measures(const Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& runs) {
+  for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
+    const auto& t = s.element(e);
+    const auto h = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
+    CHECK(s.category(e) == h.category);
+    CHECK(std::abs(s.homogeneity(e) - h.homogeneity) <= 1e-12);
+    CHECK(!std::isnan(s.shape_energy(e)));
+  }
+}
+
 /// Throws after the rationalize step.
 struct Throwing_auto_visitor : phasemesh::Auto_skeleton_visitor {
   template <class Mesh>
@@ -1576,13 +1589,7 @@ TEMPLATE_TEST_CASE("auto_skeleton_3: 5color and bluegreen to a homogeneity index
     CHECK(std::abs(fresh.homogeneity_index - report.statistics.homogeneity_index) <= 1e-12);
     CHECK(report.statistics.elements == s.number_of_elements());
     // every element's measures written, nothing left pinned
-    for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
-      const auto& t = s.element(e);
-      const auto h = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
-      CHECK(s.category(e) == h.category);
-      CHECK(std::abs(s.homogeneity(e) - h.homogeneity) <= 1e-12);
-      CHECK(!std::isnan(s.shape_energy(e)));
-    }
+    check_element_measures(s, runs);
     CHECK(phasemesh::pinned_nodes_3(s).empty());
     if (exact) continue;
     // the same seed, the same skeleton (and no visitor: the same result)
@@ -1745,12 +1752,7 @@ void check_volume_mesh(const Skeleton_3<K>& s, const phasemesh::Voxel_runs_3& ru
   CHECK(fresh.illegal == 0);
   CHECK(fresh.homogeneity_index >= target);
   CHECK(fresh.min_dihedral_deg >= floor);
-  for (std::uint32_t e = 0; e < s.number_of_elements(); ++e) {
-    const auto& t = s.element(e);
-    const auto h = phasemesh::homogeneity_3(runs, s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3]));
-    CHECK(s.category(e) == h.category);
-    CHECK(std::abs(s.homogeneity(e) - h.homogeneity) <= 1e-12);
-  }
+  check_element_measures(s, runs);
   CHECK(s.groups().face_boundaries.size() == 6);
 }
 

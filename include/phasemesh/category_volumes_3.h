@@ -664,13 +664,15 @@ std::optional<Point> segment_transition_point_3(const Voxel_runs_3& runs, const 
 
 namespace internal {
 
-/// Throws Invalid_parameter unless `runs` is a volume of the skeleton's box.
-template <class K>
-void check_volume_of_skeleton(const Skeleton_3<K>& skeleton, const Voxel_runs_3& runs, const char* who) {
-  if (runs.width() == 0 || runs.height() == 0 || runs.depth() == 0)
+/// Throws Invalid_parameter unless `volume` (Voxel_runs_3 or any
+/// VolumeSamplingTraits model) is a volume of the skeleton's box.
+template <class K, class Volume>
+void check_volume_of_skeleton(const Skeleton_3<K>& skeleton, const Volume& volume, const char* who) {
+  if (volume.width() == 0 || volume.height() == 0 || volume.depth() == 0)
     throw Invalid_parameter(std::string(who) + " needs the skeleton's volume");
+  const double size[3] = {volume.physical_width(), volume.physical_height(), volume.physical_depth()};
   for (int a = 0; a < 3; ++a) {
-    const double s = CGAL::to_double(skeleton.size()[a]), v = runs.physical_size()[a];
+    const double s = CGAL::to_double(skeleton.size()[a]), v = size[a];
     if (!(std::abs(s - v) <= 1e-9 * std::max(s, v)))
       throw Invalid_parameter(std::string(who) + ": the volume's physical size differs from the skeleton's box (" +
                               std::to_string(v) + " against " + std::to_string(s) + " along axis " +

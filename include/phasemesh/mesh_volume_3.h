@@ -207,6 +207,7 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
     const std::vector<double> factors =
         move_nodes ? std::vector<double>{8, 6, 4, 3, 2, 1.75, 1.5, 1.3, 1.15, 1} : std::vector<double>{1};
     std::optional<Skeleton_3<K>> found;
+    Skeleton_statistics_3 statistics;
     bool kept = true;
     for (double factor : factors) {
       const double step_goal = std::max(0.0, 1 - (1 - goal_index) * factor) * mesher.box_volume();
@@ -218,11 +219,11 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
       if (!kept) break;
       Skeleton_3<K> s = mesher.skeleton();
       if (move_nodes) internal::move_volume_mesh_nodes(s, runs, std::max(min_dihedral, 1e-9), max_edge, 2);
-      const double index = skeleton_statistics_3(s).homogeneity_index;
-      best_index = std::max(best_index, index);
+      statistics = skeleton_statistics_3(s);
+      best_index = std::max(best_index, statistics.homogeneity_index);
       // The index's sum has the round-off of the volumes (1 - 1e-16 for a
       // mesh of elements all of H = 1): within the tolerance is reached.
-      if (index >= goal_index - volume_homogeneity_tolerance) {
+      if (statistics.homogeneity_index >= goal_index - volume_homogeneity_tolerance) {
         found = std::move(s);
         break;
       }
@@ -230,14 +231,12 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
     v.finished("mesh_volume_3");
     if (!kept || !found) continue;
     if (best && found->number_of_elements() >= best->number_of_elements()) continue;
-    Skeleton_3<K> s = std::move(*found);
-    const Skeleton_statistics_3 statistics = skeleton_statistics_3(s);
     if (statistics.min_dihedral_deg < min_dihedral) {
       failure = "its smallest dihedral angle would be " + std::to_string(statistics.min_dihedral_deg) +
                 " degrees (the boxes' shape follows the voxels' and the box's aspect)";
       continue;
     }
-    best = std::move(s);
+    best = std::move(found);
     report.grid = cubes;
     report.aligned = aligned;
     report.statistics = statistics;

@@ -89,13 +89,9 @@ void write_cut_planes_png(std::ostream& out, const Skeleton_3<K>& skeleton, cons
     throw Invalid_parameter("the cut planes' panel size must be in [16, 4096] pixels");
   for (double p : options.position)
     if (!(p >= 0 && p <= 1)) throw Invalid_parameter("a cut plane's position must be a fraction in [0, 1]");
+  internal::check_volume_of_skeleton(skeleton, volume, "write_cut_planes_png");
   const std::array<double, 3> size = {volume.physical_width(), volume.physical_height(), volume.physical_depth()};
   const std::array<std::size_t, 3> n = {volume.width(), volume.height(), volume.depth()};
-  for (int a = 0; a < 3; ++a) {
-    const double s = CGAL::to_double(skeleton.size()[a]);
-    if (!(std::abs(s - size[a]) <= 1e-9 * std::max(s, size[a])))
-      throw Invalid_parameter("write_cut_planes_png: the volume's physical size differs from the skeleton's box");
-  }
   const std::vector<std::uint32_t> colours = internal::volume_colours(volume);
   // Panel p cuts axis normal[p]; its picture's right and up axes.
   const int normal[3] = {2, 1, 0}, right[3] = {0, 0, 1}, up[3] = {1, 2, 2};
