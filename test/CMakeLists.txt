@@ -34,7 +34,7 @@ else()
 endif()
 
 # Every header compiles on its own (and twice: include guards).
-file(GLOB_RECURSE PHASEMESH_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
+file(GLOB_RECURSE PHASEMESH_HEADERS CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/phasemesh/*.h)
 # The X-macro list is included only with its macro defined.
 list(REMOVE_ITEM PHASEMESH_HEADERS phasemesh/internal/parameters_interface.h)

@@ -14,6 +14,7 @@
 #include <phasemesh/skeleton_3.h>
 
 #include <CGAL/number_utils.h>
+#include <CGAL/squared_distance_3.h>
 
 #include <algorithm>
 #include <array>
