@@ -24,14 +24,19 @@
 //    (dihedral angles 45-120 degrees on cubic cells, in proportion on
 //    others), so no sliver can appear.
 // 3. With move_nodes (the default), the bisection first stops at an index
-//    whose deficit 1 - index is 8 times the target's, then 6, 4, 3, 2,
-//    1.75, 1.5, 1.3, 1.15 and 1 times; at each, the nodes of heterogeneous
-//    tetrahedra move onto the transition points of their segments where
-//    that raises sum V H and keeps every dihedral angle of their
-//    tetrahedra within [min_dihedral, 180 - min_dihedral] and no edge
-//    longer than max_size (internal/volume_mesh_moves_3.h, two passes); the
-//    first mesh that reaches the target is the grid's (the bisection is one
-//    sequence, so it has the fewest tetrahedra of the list).
+//    whose deficit 1 - index is 8 times the target's; at each stop, the
+//    nodes of heterogeneous tetrahedra move onto the transition points of
+//    their segments where that raises sum V H and keeps every dihedral angle
+//    of their tetrahedra within [min_dihedral, 180 - min_dihedral] and no
+//    edge longer than max_size (internal/volume_mesh_moves_3.h, two
+//    passes). The first mesh that reaches the target is the grid's (the
+//    bisection is one sequence: an earlier stop has fewer tetrahedra).
+//    The next stop is the factor of the list 6, 4, 3, 2, 1.75, 1.5, 1.3,
+//    1.15, 1 that the last stop predicts: the moves cut the deficit by a
+//    ratio r there, and the next factor is the largest at most 1.25 / r
+//    (and at least half the last one's). A second grid is given up at a
+//    stop that a stop of the first dominates (no more tetrahedra, no lower
+//    index).
 // H is measured exactly (phasemesh/category_volumes_3.h). Every element's
 // homogeneity, category and shape energy are written; the box's named
 // boundaries are named (as make_grid_skeleton_3's).
@@ -189,6 +194,7 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
   std::optional<Skeleton_3<K>> best;
   std::string failure;
   double best_index = 0;
+  std::vector<std::pair<std::size_t, double>> first_stops; // the first grid's: tetrahedra, index
   for (const auto& [cubes, aligned] : internal::volume_mesh_grids(runs, box_edge)) {
     if (double(cubes[0]) * double(cubes[1]) * double(cubes[2]) * 6 > double(max_volume_mesh_elements))
       continue;
@@ -200,23 +206,27 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
     const std::size_t give_up = best ? best->number_of_elements() : std::numeric_limits<std::size_t>::max();
     // With node moves: bisect to a lower index first (the deficit 1 - index
     // `factor` times the target's), move the nodes, and stop if that reaches
-    // the target; else bisect further. The bisection is one sequence, so
-    // the first factor that reaches the target has the fewest tetrahedra of
-    // the list; at factor 1 the bisection alone reaches it (moves never
-    // lower the index).
+    // the target; else bisect further, to a factor the last stop predicts.
+    // The bisection is one sequence, so an earlier stop that reaches the
+    // target has fewer tetrahedra; at factor 1 the bisection alone reaches
+    // it (moves never lower the index).
     const std::vector<double> factors =
         move_nodes ? std::vector<double>{8, 6, 4, 3, 2, 1.75, 1.5, 1.3, 1.15, 1} : std::vector<double>{1};
+    const double deficit = 1 - goal_index;
     std::optional<Skeleton_3<K>> found;
     Skeleton_statistics_3 statistics;
     bool kept = true;
-    for (double factor : factors) {
-      const double step_goal = std::max(0.0, 1 - (1 - goal_index) * factor) * mesher.box_volume();
+    std::vector<std::pair<std::size_t, double>> stops; // this grid's: tetrahedra, index after the moves
+    for (std::size_t next = 0; next < factors.size();) {
+      const double factor = factors[next];
+      const double step_goal = std::max(0.0, 1 - deficit * factor) * mesher.box_volume();
       for (int round = 0; round < 3 && kept; ++round) {
         // Aim a hair above the goal: the running sum drifts by round-off.
         kept = mesher.refine(step_goal * (1 + 1e-12) + 1e-300, min_edge, max_volume_mesh_elements, give_up, progress);
         if (mesher.recompute_weighted() >= step_goal) break;
       }
       if (!kept) break;
+      const double bisected = 1 - mesher.recompute_weighted() / mesher.box_volume(); // its deficit
       Skeleton_3<K> s = mesher.skeleton();
       if (move_nodes) internal::move_volume_mesh_nodes(s, runs, std::max(min_dihedral, 1e-9), max_edge, 2);
       statistics = skeleton_statistics_3(s);
@@ -227,7 +237,28 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
         found = std::move(s);
         break;
       }
+      // A grid dominated at a stop by a stop of the first grid (no more
+      // tetrahedra, no lower index) is given up.
+      const bool dominated = std::any_of(first_stops.begin(), first_stops.end(), [&](const auto& f) {
+        return f.first <= s.number_of_elements() && f.second >= statistics.homogeneity_index;
+      });
+      stops.push_back({s.number_of_elements(), statistics.homogeneity_index});
+      if (report.grids_tried > 1 && dominated) break;
+      // The next stop: the moves took the deficit from `bisected` to
+      // 1 - index, a ratio r; the next factor is the largest one of the
+      // list below this stop's deficit (else the mesh would be this one),
+      // at most 1.25 / r (the same ratio would just reach the target at
+      // 1 / r; 1.25: the moves gain more on finer meshes) unless that is
+      // below half this factor (a coarse mesh's moves say little).
+      const double moved = 1 - statistics.homogeneity_index;
+      const double reach =
+          std::max(factor / 2, moved > 0 && bisected > 0 ? 1.25 * bisected / moved : 1.0);
+      ++next;
+      while (next + 1 < factors.size() &&
+             (factors[next] * deficit >= bisected * (1 - 1e-12) || factors[next] > reach))
+        ++next;
     }
+    if (report.grids_tried == 1) first_stops = stops;
     v.finished("mesh_volume_3");
     if (!kept || !found) continue;
     if (best && found->number_of_elements() >= best->number_of_elements()) continue;

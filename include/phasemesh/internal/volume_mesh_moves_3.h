@@ -5,7 +5,12 @@
 // box, and takes the one that raises sum V H over its tetrahedra most, if
 // every one of them stays positively oriented with all its dihedral angles
 // within [floor, 180 - floor] and no edge of the node longer than
-// `max_edge` (doc/mesh_volume_3.md). Not documented API.
+// `max_edge` (doc/mesh_volume_3.md); a move must raise the sum by more than
+// round-off (1e-12 of the star's volume), so a tie goes to the first
+// candidate. A candidate's sum is given up as soon as it could not win with
+// H = 1 on its tetrahedra not measured yet (the most impure measured
+// first), and a node is tried again only if it or a node of its
+// tetrahedra moved since its last try. Not documented API.
 #ifndef PHASEMESH_INTERNAL_VOLUME_MESH_MOVES_3_H
 #define PHASEMESH_INTERNAL_VOLUME_MESH_MOVES_3_H
 
@@ -47,8 +52,14 @@ std::size_t move_volume_mesh_nodes(Skeleton_3<K>& s, const Voxel_runs_3& runs, d
   std::vector<std::array<Point, 4>> moved, best_moved;
   std::vector<Element_homogeneity_3> measures, best_measures;
   std::vector<double> volumes, best_volumes;
+  std::vector<std::size_t> order;
+  // A node is tried again in a later pass only if it or a node of its
+  // tetrahedra moved since its last try (else it would find what it found).
+  std::vector<char> dirty(s.number_of_nodes(), 1);
   for (int pass = 0; pass < passes; ++pass)
     for (Node n = 0; n < s.number_of_nodes(); ++n) {
+      if (!dirty[n]) continue;
+      dirty[n] = 0;
       const auto& around = elements_of[n];
       if (s.mobility(n) == 7 || s.pinned(n)) continue;
       double current = 0, total = 0;
@@ -67,7 +78,17 @@ std::size_t move_volume_mesh_nodes(Skeleton_3<K>& s, const Voxel_runs_3& runs, d
       neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
       const Point p = s.point(n);
       const Mobility_3 fixed = s.mobility(n);
-      double best = current + 1e-12 * total;
+      // A move is taken if it raises sum V H by more than round-off (ties: the first).
+      const double margin = 1e-12 * total;
+      double best = current;
+      // The most impure tetrahedra first: the bound below tightens soonest.
+      order.resize(around.size());
+      for (std::size_t i = 0; i < around.size(); ++i) order[i] = i;
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        const double ia = volume[around[a]] * (1 - s.homogeneity(around[a]));
+        const double ib = volume[around[b]] * (1 - s.homogeneity(around[b]));
+        return ia != ib ? ia > ib : a < b;
+      });
       std::optional<Point> best_point;
       for (Node m : neighbours) {
         const std::optional<Point> q = segment_transition_point_3(runs, p, s.point(m));
@@ -80,6 +101,7 @@ std::size_t move_volume_mesh_nodes(Skeleton_3<K>& s, const Voxel_runs_3& runs, d
         if (!short_enough) continue;
         // The shapes first (cheap), then the homogeneity.
         moved.clear();
+        volumes.clear();
         bool fits = true;
         for (std::uint32_t e : around) {
           std::array<Point, 4> x;
@@ -92,17 +114,23 @@ std::size_t move_volume_mesh_nodes(Skeleton_3<K>& s, const Voxel_runs_3& runs, d
             fits = fits && a >= floor_deg && a <= 180 - floor_deg;
           if (!fits) break;
           moved.push_back(x);
+          volumes.push_back(CGAL::to_double(signed_volume_3(x[0], x[1], x[2], x[3])));
         }
         if (!fits) continue;
+        // sum V H, given up as soon as H = 1 for the rest could not beat the
+        // best (the star's volume does not change: the rest is known).
+        double rest = total;
         double sum = 0;
-        measures.clear();
-        volumes.clear();
-        for (const auto& x : moved) {
-          measures.push_back(homogeneity_3(runs, x[0], x[1], x[2], x[3]));
-          volumes.push_back(CGAL::to_double(signed_volume_3(x[0], x[1], x[2], x[3])));
-          sum += volumes.back() * measures.back().homogeneity;
+        measures.resize(moved.size());
+        std::size_t measured = 0;
+        for (; measured < moved.size() && sum + rest > best + margin; ++measured) {
+          const std::size_t i = order[measured];
+          const auto& x = moved[i];
+          measures[i] = homogeneity_3(runs, x[0], x[1], x[2], x[3]);
+          sum += volumes[i] * measures[i].homogeneity;
+          rest -= volumes[i];
         }
-        if (sum > best) {
+        if (measured == moved.size() && sum > best + margin) {
           best = sum;
           best_point = c;
           best_moved.swap(moved);
@@ -113,6 +141,8 @@ std::size_t move_volume_mesh_nodes(Skeleton_3<K>& s, const Voxel_runs_3& runs, d
       if (!best_point) continue;
       s.move_node(n, *best_point);
       ++moves;
+      dirty[n] = 1;
+      for (Node m : neighbours) dirty[m] = 1;
       for (std::size_t i = 0; i < around.size(); ++i) {
         const std::uint32_t e = around[i];
         const auto& x = best_moved[i];
