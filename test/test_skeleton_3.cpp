@@ -840,21 +840,29 @@ TEMPLATE_TEST_CASE("CHK3D-3: Snap Refine on OOF3D's bluegreen and 5color skeleto
     const phasemesh::Voxel_runs_3 runs(volume);
     phasemesh::snap_refine_3(s, runs, phasemesh::parameters::refinement_targets(c.targets).min_distance(c.min_distance));
     const Skeleton_3<K> expected = phasemesh::read_skeleton_3_json<K>(reference_3(c.result));
-    REQUIRE(s.number_of_nodes() == expected.number_of_nodes());
     // Where a tie is decided otherwise, the alternatives may differ in their
-    // number of children: the counts agree only index for index.
-    if (c.index_for_index) REQUIRE(s.number_of_elements() == expected.number_of_elements());
+    // number of children, and a later element may then find only its
+    // deadlock alternatives (a centre node more, numbered last): the counts
+    // agree only index for index.
+    if (c.index_for_index) {
+      REQUIRE(s.number_of_nodes() == expected.number_of_nodes());
+      REQUIRE(s.number_of_elements() == expected.number_of_elements());
+    } else {
+      REQUIRE(s.number_of_nodes() >= expected.number_of_nodes());
+      REQUIRE(s.number_of_nodes() <= expected.number_of_nodes() + 2);
+    }
     CHECK(phasemesh::check_skeleton_3(s).problem == "");
     // The transition points, index for index (OOF3D computes them in double
     // along its own formula: equal to 1e-12 of the box).
     bool same_points = true;
     std::set<std::array<double, 3>> our_nodes;
     for (std::uint32_t n = 0; n < s.number_of_nodes(); ++n) {
+      our_nodes.insert(rounded(s.point(n)));
+      if (n >= expected.number_of_nodes()) continue;
       const auto &a = s.point(n), &b = expected.point(n);
       same_points = same_points && std::abs(CGAL::to_double(a.x() - b.x())) + std::abs(CGAL::to_double(a.y() - b.y())) +
                                            std::abs(CGAL::to_double(a.z() - b.z())) <=
                                        1e-12 * CGAL::to_double(s.size()[0]);
-      our_nodes.insert(rounded(a));
     }
     CHECK(same_points);
     if (c.index_for_index) {

@@ -7,10 +7,11 @@
 // category_volumes_3(runs, p0, p1, p2, p3, out) then sums, for every row the
 // tetrahedron's bounding box meets and every run of that row within it, the
 // volume of the tetrahedron intersected with the run's box
-// [x0, x1] x [j, j + 1] x [k, k + 1] (in voxel units). So the work grows with
-// the tetrahedron's cross-section in rows (its surface, in voxels) plus the
+// [x0, x1] x [j, j + 1] x [k, k + 1] (in voxel units), as a difference of two
+// prefix volumes of the row (below). So the work grows with the
+// tetrahedron's cross-section in rows (its surface, in voxels) plus the
 // category changes it crosses, not with its volume: a homogeneous row costs
-// one intersection however long it is. Two short cuts make most elements
+// one polyhedron however long it is. Two short cuts make most elements
 // cheaper still: if every voxel the tetrahedron's bounding box meets is of
 // one category (a binary search per row), that category has all of T's
 // volume and nothing is clipped; otherwise the category with the most voxels
@@ -24,7 +25,15 @@
 // voxels count there).
 //
 // A box inside T counts whole and a box beyond one of T's planes not at all
-// (exact tests on its corners). Otherwise T n B is computed exactly: its boundary is the part of T's four faces
+// (exact tests on its corners). Otherwise the row's polyhedron P = T n
+// ([j, j + 1] x [k, k + 1] in y, z) is built once: T's faces clipped to the
+// row's four planes, and the row's four side faces (T's sections by those
+// planes, each computed once per plane and side) clipped to T. A run [x0, x1]
+// holds F(x1) - F(x0), F(x) the volume of P n {x' <= x}: the sum over P's
+// faces, each clipped by the plane x' = x, of the cones they make with an
+// apex in that plane (so the cut face adds nothing and is never built).
+// Tetrahedron_box_clipper::box_volume_6 computes one T n B directly (the
+// tests' per-voxel oracle): its boundary is the part of T's four faces
 // inside B (each triangle clipped by B's six planes) and the part of B's six
 // faces inside T (each rectangle clipped by T's four planes), and its volume
 // the sum over those polygons of the signed volumes of the cones they make
@@ -248,17 +257,11 @@ public:
   /// and the benchmark's per-voxel oracle clip without them).
   FT box_volume_6(const FT lo[3], const FT hi[3], bool short_cuts = true) {
     const P origin{{lo[0], lo[1], lo[2]}};
-    bool inside = short_cuts;
-    for (int f = 0; f < 4 && short_cuts; ++f) {
-      int out = 0;
-      for (int corner = 0; corner < 8; ++corner) {
-        const P q{{corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1], corner & 4 ? hi[2] : lo[2]}};
-        if (distance(f, q) > FT(0)) ++out;
-      }
-      if (out == 8) return FT(0);
-      if (out > 0) inside = false;
+    if (short_cuts) {
+      const int side = box_side(lo, hi);
+      if (side < 0) return FT(0);
+      if (side > 0) return FT(6) * (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
     }
-    if (inside) return FT(6) * (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
     FT total(0);
     // T's faces clipped by the box.
     for (int f = 0; f < 4; ++f) {
@@ -284,28 +287,175 @@ public:
         q[3].x[b] = lo[b]; q[3].x[c] = hi[c];
         if (side) poly_ = {q[0], q[1], q[2], q[3]};
         else poly_ = {q[0], q[3], q[2], q[1]};
-        for (int f = 0; f < 4 && !poly_.empty(); ++f) {
-          // Coplanar with T's face f: counted on T's side if both face out
-          // the same way; the opposite case cancels, so keep it whole.
-          bool coplanar = true;
-          for (const P& p : poly_)
-            if (distance(f, p) != FT(0)) {
-              coplanar = false;
-              break;
-            }
-          if (coplanar) {
-            if ((normal_[f][axis] > FT(0)) == (side == 1) && normal_[f][axis] != FT(0)) poly_.clear();
-            continue;
-          }
-          clip_polygon(poly_, next_, [&](const P& p) { return distance(f, p); }, d_);
-          poly_.swap(next_);
-        }
+        clip_to_tetrahedron(axis, side);
         total += cone_volume_6(poly_, origin);
       }
     return total;
   }
 
+  /// Prepares the rows with y indices [j_lo, j_hi) (their sections of T
+  /// are kept, one per plane and side, for every row of the layers).
+  void start_rows(long j_lo, long j_hi) {
+    j_lo_ = j_lo;
+    y_sections_.assign(std::size_t(2 * (j_hi - j_lo + 1)), Section{});
+    layer_ = false;
+  }
+
+  /// Starts the row [j, j + 1] x [k, k + 1] (in y and z, voxel units; j in
+  /// the range of start_rows) for row_prefix_6: the boundary of P = T n row,
+  /// that is T's faces clipped to the row's four planes and the row's four
+  /// side faces clipped to T's planes (the coplanar rule of box_volume_6).
+  /// Each side face is the section of T by its plane, computed once per
+  /// plane and side, clipped to the row; T's faces are clipped to the layer
+  /// [k, k + 1] once per layer. Returns false if P is empty.
+  bool start_row(long j, long k) {
+    if (!layer_ || layer_k_ != k) start_layer(k);
+    row_j_ = FT(double(j));
+    row_k_ = FT(double(k));
+    faces_used_ = 0;
+    cached_ = false;
+    const FT y_lo = row_j_, y_hi = row_j_ + FT(1);
+    for (const auto& face : layer_faces_) {
+      clip_range(face, 1, y_lo, y_hi);
+      if (!poly_.empty()) add_face();
+    }
+    if (faces_used_ == 0) return false;
+    for (const auto& face : z_sections_) {
+      clip_range(face, 1, y_lo, y_hi);
+      if (!poly_.empty()) add_face();
+    }
+    for (int side = 0; side < 2; ++side) {
+      Section& section = y_sections_[std::size_t(2 * (j + side - j_lo_) + side)];
+      if (!section.done) {
+        section.poly = plane_section(1, FT(double(j + side)), side);
+        section.done = true;
+      }
+      clip_range(section.poly, 2, row_k_, row_k_ + FT(1));
+      if (!poly_.empty()) add_face();
+    }
+    return true;
+  }
+
+  /// Six times the volume of P n {x' <= x}, P the row started last. The
+  /// cones are taken from an apex in the plane x' = x, so the cut face
+  /// itself adds nothing; a run [a, b] of the row holds
+  /// row_prefix_6(b) - row_prefix_6(a). The last value is kept (consecutive
+  /// runs share their ends).
+  FT row_prefix_6(const FT& x) {
+    if (cached_ && cached_x_ == x) return cached_value_;
+    const P apex{{x, row_j_, row_k_}};
+    FT total(0);
+    for (std::size_t i = 0; i < faces_used_; ++i) {
+      clip_polygon(faces_[i], poly_, [&](const P& p) { return snapped(p.x[0] - x, box_tolerance_); }, d_);
+      total += cone_volume_6(poly_, apex);
+    }
+    cached_ = true;
+    cached_x_ = x;
+    cached_value_ = total;
+    return total;
+  }
+
+  /// Whether the box [lo, hi] is inside T (every corner on the inner side
+  /// of every plane: +1), beyond one of T's planes (every corner outside
+  /// it: -1), or neither (0). Exact.
+  int box_side(const FT lo[3], const FT hi[3]) const {
+    bool inside = true;
+    for (int f = 0; f < 4; ++f) {
+      int out = 0;
+      for (int corner = 0; corner < 8; ++corner) {
+        const P q{{corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1], corner & 4 ? hi[2] : lo[2]}};
+        if (distance(f, q) > FT(0)) ++out;
+      }
+      if (out == 8) return -1;
+      if (out > 0) inside = false;
+    }
+    return inside ? 1 : 0;
+  }
+
 private:
+  struct Section {
+    bool done = false;
+    std::vector<P> poly;
+  };
+
+  /// T's faces clipped to the layer [k, k + 1] in z, and T's sections by
+  /// its two planes.
+  void start_layer(long k) {
+    layer_ = true;
+    layer_k_ = k;
+    const FT z_lo = FT(double(k)), z_hi = FT(double(k + 1));
+    layer_faces_.clear();
+    for (int f = 0; f < 4; ++f) {
+      const std::vector<P> face = {t_[tetrahedron_faces[f][0]], t_[tetrahedron_faces[f][1]],
+                                   t_[tetrahedron_faces[f][2]]};
+      clip_range(face, 2, z_lo, z_hi);
+      if (!poly_.empty()) layer_faces_.push_back(poly_);
+    }
+    z_sections_.clear();
+    for (int side = 0; side < 2; ++side) {
+      std::vector<P> section = plane_section(2, side ? z_hi : z_lo, side);
+      if (!section.empty()) z_sections_.push_back(std::move(section));
+    }
+  }
+
+  /// poly_ = `in` clipped to lo <= x_axis <= hi (the box tolerance).
+  void clip_range(const std::vector<P>& in, int axis, const FT& lo, const FT& hi) {
+    clip_polygon(in, next_, [&](const P& p) { return snapped(lo - p.x[axis], box_tolerance_); }, d_);
+    clip_polygon(next_, poly_, [&](const P& p) { return snapped(p.x[axis] - hi, box_tolerance_); }, d_);
+  }
+
+  /// T's section by the plane x_axis = at, as the face of a box on that
+  /// plane outward on `side` (1: +axis) spanning T's extent, clipped to T.
+  std::vector<P> plane_section(int axis, const FT& at, int side) {
+    const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+    FT lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = hi[a] = t_[0].x[a];
+      for (const P& v : t_) {
+        if (v.x[a] < lo[a]) lo[a] = v.x[a];
+        if (v.x[a] > hi[a]) hi[a] = v.x[a];
+      }
+      lo[a] -= FT(1);
+      hi[a] += FT(1);
+    }
+    P q[4];
+    for (P& p : q) p.x[axis] = at;
+    q[0].x[b] = lo[b]; q[0].x[c] = lo[c];
+    q[1].x[b] = hi[b]; q[1].x[c] = lo[c];
+    q[2].x[b] = hi[b]; q[2].x[c] = hi[c];
+    q[3].x[b] = lo[b]; q[3].x[c] = hi[c];
+    if (side) poly_ = {q[0], q[1], q[2], q[3]};
+    else poly_ = {q[0], q[3], q[2], q[1]};
+    clip_to_tetrahedron(axis, side);
+    return poly_;
+  }
+
+  /// Clips poly_ (a face of a box on the plane x_axis = const, outward on
+  /// `side`) by T's planes, with box_volume_6's rule for a face of T in the
+  /// same plane.
+  void clip_to_tetrahedron(int axis, int side) {
+    for (int f = 0; f < 4 && !poly_.empty(); ++f) {
+      // Coplanar with T's face f: counted on T's side if both face out the
+      // same way; the opposite case cancels, so keep it whole.
+      bool coplanar = true;
+      for (const P& p : poly_)
+        if (distance(f, p) != FT(0)) {
+          coplanar = false;
+          break;
+        }
+      if (coplanar) {
+        if ((normal_[f][axis] > FT(0)) == (side == 1) && normal_[f][axis] != FT(0)) poly_.clear();
+        continue;
+      }
+      clip_polygon(poly_, next_, [&](const P& p) { return distance(f, p); }, d_);
+      poly_.swap(next_);
+    }
+  }
+  void add_face() {
+    if (faces_.size() == faces_used_) faces_.emplace_back();
+    faces_[faces_used_++].swap(poly_);
+  }
+
   FT distance(int f, const P& p) const {
     return snapped(normal_[f][0] * p.x[0] + normal_[f][1] * p.x[1] + normal_[f][2] * p.x[2] - offset_[f], tolerance_[f]);
   }
@@ -322,6 +472,17 @@ private:
   double box_tolerance_ = 0;
   std::vector<P> poly_, next_;
   std::vector<FT> d_;
+  // the rows of start_rows and start_row
+  long j_lo_ = 0;
+  std::vector<Section> y_sections_; // by plane and side
+  bool layer_ = false;
+  long layer_k_ = 0;
+  std::vector<std::vector<P>> layer_faces_, z_sections_;
+  std::vector<std::vector<P>> faces_;
+  std::size_t faces_used_ = 0;
+  FT row_j_{0}, row_k_{0};
+  bool cached_ = false;
+  FT cached_x_{0}, cached_value_{0};
 };
 
 template <class FT>
@@ -433,17 +594,29 @@ void category_volumes_3(const Voxel_runs_3& runs, const Point& p0, const Point& 
                                   [](const auto& a, const auto& b) { return a.second < b.second; })
                      ->first;
   internal::Tetrahedron_box_clipper<FT> clipper(t);
+  clipper.start_rows(lo[1], hi[1]);
   std::vector<std::pair<std::uint32_t, FT>> sums; // unsorted accumulation
   for (long k = lo[2]; k < hi[2]; ++k)
     for (long j = lo[1]; j < hi[1]; ++j) {
       const auto [first, last] = runs.row(std::size_t(j), std::size_t(k));
-      for (const auto* r = first; r != last; ++r) {
+      int row = 0; // 0: not started, 1: T meets the row, -1: it does not
+      for (const auto* r = first; r != last && row >= 0; ++r) {
         const long begin = long(r->begin);
         const long end = r + 1 != last ? long((r + 1)->begin) : n[0];
         if (end <= lo[0] || begin >= hi[0] || (background && r->category == *background)) continue;
         const FT box_lo[3] = {FT(double(std::max(begin, lo[0]))), FT(double(j)), FT(double(k))};
         const FT box_hi[3] = {FT(double(std::min(end, hi[0]))), FT(double(j + 1)), FT(double(k + 1))};
-        const FT v = clipper.box_volume_6(box_lo, box_hi);
+        const int side = clipper.box_side(box_lo, box_hi);
+        if (side < 0) continue;
+        FT v(0);
+        if (side > 0) {
+          v = FT(6) * (box_hi[0] - box_lo[0]);
+        } else {
+          if (row == 0) row = clipper.start_row(j, k) ? 1 : -1;
+          if (row < 0) break;
+          const FT before = clipper.row_prefix_6(box_lo[0]); // first: the last run's end is cached
+          v = clipper.row_prefix_6(box_hi[0]) - before;
+        }
         if (v == FT(0)) continue;
         bool found = false;
         for (auto& s : sums)
