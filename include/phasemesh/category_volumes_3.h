@@ -275,19 +275,7 @@ public:
     // The box's faces clipped by T.
     for (int axis = 0; axis < 3; ++axis)
       for (int side = 0; side < 2; ++side) {
-        const int b = (axis + 1) % 3, c = (axis + 2) % 3;
-        const FT at = side ? hi[axis] : lo[axis];
-        // Outward: +axis on the high side, -axis on the low side; (b, c)
-        // counter-clockwise seen from +axis.
-        P q[4];
-        for (P& p : q) p.x[axis] = at;
-        q[0].x[b] = lo[b]; q[0].x[c] = lo[c];
-        q[1].x[b] = hi[b]; q[1].x[c] = lo[c];
-        q[2].x[b] = hi[b]; q[2].x[c] = hi[c];
-        q[3].x[b] = lo[b]; q[3].x[c] = hi[c];
-        if (side) poly_ = {q[0], q[1], q[2], q[3]};
-        else poly_ = {q[0], q[3], q[2], q[1]};
-        clip_to_tetrahedron(axis, side);
+        clipped_box_face(axis, side, side ? hi[axis] : lo[axis], lo, hi);
         total += cone_volume_6(poly_, origin);
       }
     return total;
@@ -407,7 +395,6 @@ private:
   /// T's section by the plane x_axis = at, as the face of a box on that
   /// plane outward on `side` (1: +axis) spanning T's extent, clipped to T.
   std::vector<P> plane_section(int axis, const FT& at, int side) {
-    const int b = (axis + 1) % 3, c = (axis + 2) % 3;
     FT lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       lo[a] = hi[a] = t_[0].x[a];
@@ -418,6 +405,16 @@ private:
       lo[a] -= FT(1);
       hi[a] += FT(1);
     }
+    clipped_box_face(axis, side, at, lo, hi);
+    return poly_;
+  }
+
+  /// poly_ = the face on the plane x_axis = at of the box [lo, hi] (in the
+  /// two other axes), outward on `side` (1: +axis), clipped to T.
+  void clipped_box_face(int axis, int side, const FT& at, const FT lo[3], const FT hi[3]) {
+    const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+    // Outward: +axis on the high side, -axis on the low side; (b, c)
+    // counter-clockwise seen from +axis.
     P q[4];
     for (P& p : q) p.x[axis] = at;
     q[0].x[b] = lo[b]; q[0].x[c] = lo[c];
@@ -427,7 +424,6 @@ private:
     if (side) poly_ = {q[0], q[1], q[2], q[3]};
     else poly_ = {q[0], q[3], q[2], q[1]};
     clip_to_tetrahedron(axis, side);
-    return poly_;
   }
 
   /// Clips poly_ (a face of a box on the plane x_axis = const, outward on
