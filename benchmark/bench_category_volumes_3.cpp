@@ -46,7 +46,7 @@ double per_voxel(const std::array<Point, 4>& p, std::size_t n) {
     for (long j = std::max(0L, long(lo[1])); j < std::min(long(n), long(hi[1]) + 1); ++j)
       for (long i = std::max(0L, long(lo[0])); i < std::min(long(n), long(hi[0]) + 1); ++i) {
         const double a[3] = {double(i), double(j), double(k)}, b[3] = {double(i + 1), double(j + 1), double(k + 1)};
-        total += clipper.box_volume_6(a, b, false);
+        total += clipper.box_volume_6(a, b);
       }
   return total;
 }

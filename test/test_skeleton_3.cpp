@@ -375,7 +375,7 @@ TEMPLATE_TEST_CASE("category volumes equal a voxel-by-voxel decomposition on ran
           phasemesh::internal::Tetrahedron_box_clipper<Exact> clipper(t);
           const Exact lo[3] = {Exact(double(i)), Exact(double(j)), Exact(double(k))};
           const Exact hi[3] = {Exact(double(i + 1)), Exact(double(j + 1)), Exact(double(k + 1))};
-          slow[volume.category(i, j, k)] += clipper.box_volume_6(lo, hi, false) * Exact(0.75) / Exact(6);
+          slow[volume.category(i, j, k)] += clipper.box_volume_6(lo, hi) * Exact(0.75) / Exact(6);
         }
     std::vector<Exact> got(3, Exact(0));
     for (const auto& [c, v] : fast) got[c] = phasemesh::internal::exact_value(v);

@@ -233,6 +233,16 @@ public:
       normal_[f][2] = u[0] * v[1] - u[1] * v[0];
       offset_[f] = normal_[f][0] * a.x[0] + normal_[f][1] * a.x[1] + normal_[f][2] * a.x[2];
     }
+    // A box one voxel beyond T's extent on every side (plane_section's faces).
+    for (int k = 0; k < 3; ++k) {
+      around_lo_[k] = around_hi_[k] = t[0].x[k];
+      for (const P& v : t) {
+        if (v.x[k] < around_lo_[k]) around_lo_[k] = v.x[k];
+        if (v.x[k] > around_hi_[k]) around_hi_[k] = v.x[k];
+      }
+      around_lo_[k] -= FT(1);
+      around_hi_[k] += FT(1);
+    }
     // In floating point, a distance within round-off of zero counts as zero,
     // so that a face of T that lies in a voxel plane up to round-off is
     // decided the same way by both halves of the boundary (T's faces in the
@@ -250,18 +260,11 @@ public:
     }
   }
 
-  /// Six times the volume of T n [lo, hi] (componentwise). With
-  /// `short_cuts` (the default), a box inside T (every corner on the inner
-  /// side of every plane) counts whole and a box beyond one of T's planes
-  /// not at all; the tests are exact, so they change no volume (the tests
-  /// and the benchmark's per-voxel oracle clip without them).
-  FT box_volume_6(const FT lo[3], const FT hi[3], bool short_cuts = true) {
+  /// Six times the volume of T n [lo, hi] (componentwise), every box
+  /// clipped in full: the per-voxel oracle of the tests and the benchmark
+  /// (category_volumes_3 takes its runs from the row prefixes below).
+  FT box_volume_6(const FT lo[3], const FT hi[3]) {
     const P origin{{lo[0], lo[1], lo[2]}};
-    if (short_cuts) {
-      const int side = box_side(lo, hi);
-      if (side < 0) return FT(0);
-      if (side > 0) return FT(6) * (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
-    }
     FT total(0);
     // T's faces clipped by the box.
     for (int f = 0; f < 4; ++f) {
@@ -395,17 +398,7 @@ private:
   /// T's section by the plane x_axis = at, as the face of a box on that
   /// plane outward on `side` (1: +axis) spanning T's extent, clipped to T.
   std::vector<P> plane_section(int axis, const FT& at, int side) {
-    FT lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = hi[a] = t_[0].x[a];
-      for (const P& v : t_) {
-        if (v.x[a] < lo[a]) lo[a] = v.x[a];
-        if (v.x[a] > hi[a]) hi[a] = v.x[a];
-      }
-      lo[a] -= FT(1);
-      hi[a] += FT(1);
-    }
-    clipped_box_face(axis, side, at, lo, hi);
+    clipped_box_face(axis, side, at, around_lo_, around_hi_);
     return poly_;
   }
 
@@ -468,6 +461,7 @@ private:
   double box_tolerance_ = 0;
   std::vector<P> poly_, next_;
   std::vector<FT> d_;
+  FT around_lo_[3], around_hi_[3];
   // the rows of start_rows and start_row
   long j_lo_ = 0;
   std::vector<Section> y_sections_; // by plane and side

@@ -216,7 +216,6 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
     std::optional<Skeleton_3<K>> found;
     Skeleton_statistics_3 statistics;
     bool kept = true;
-    std::vector<std::pair<std::size_t, double>> stops; // this grid's: tetrahedra, index after the moves
     for (std::size_t next = 0; next < factors.size();) {
       const double factor = factors[next];
       const double step_goal = std::max(0.0, 1 - deficit * factor) * mesher.box_volume();
@@ -237,13 +236,14 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
         found = std::move(s);
         break;
       }
-      // A grid dominated at a stop by a stop of the first grid (no more
-      // tetrahedra, no lower index) is given up.
-      const bool dominated = std::any_of(first_stops.begin(), first_stops.end(), [&](const auto& f) {
-        return f.first <= s.number_of_elements() && f.second >= statistics.homogeneity_index;
-      });
-      stops.push_back({s.number_of_elements(), statistics.homogeneity_index});
-      if (report.grids_tried > 1 && dominated) break;
+      // A later grid dominated at a stop by a stop of the first grid (no
+      // more tetrahedra, no lower index) is given up.
+      if (report.grids_tried == 1)
+        first_stops.push_back({s.number_of_elements(), statistics.homogeneity_index});
+      else if (std::any_of(first_stops.begin(), first_stops.end(), [&](const auto& f) {
+                 return f.first <= s.number_of_elements() && f.second >= statistics.homogeneity_index;
+               }))
+        break;
       // The next stop: the moves took the deficit from `bisected` to
       // 1 - index, a ratio r; the next factor is the largest one of the
       // list below this stop's deficit (else the mesh would be this one),
@@ -258,7 +258,6 @@ Mesh_volume_3_report mesh_volume_3(Skeleton_3<K>& skeleton, const Voxel_runs_3& 
              (factors[next] * deficit >= bisected * (1 - 1e-12) || factors[next] > reach))
         ++next;
     }
-    if (report.grids_tried == 1) first_stops = stops;
     v.finished("mesh_volume_3");
     if (!kept || !found) continue;
     if (best && found->number_of_elements() >= best->number_of_elements()) continue;
